@@ -7,7 +7,6 @@ set(FILTER_TEST_PLUGIN_SOURCES
   ${PROJECT_SOURCE_DIR}/plugins/filter/ukf/covariance_repair.cpp
   ${PROJECT_SOURCE_DIR}/plugins/filter/ekf/extended_kalman_filter.cpp
   ${PROJECT_SOURCE_DIR}/plugins/smoother/urts/unscented_rts_smoother.cpp
-  ${PROJECT_SOURCE_DIR}/plugins/smoother/urts/backward_recursion.cpp
   ${PROJECT_SOURCE_DIR}/plugins/model/range_bearing/range_bearing_model.cpp
   ${PROJECT_SOURCE_DIR}/plugins/model/nonstationary_growth/nonstationary_growth_model.cpp
   ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements/csv_measurements_source.cpp

@@ -27,7 +27,11 @@ void RtsSmoother::run(const Model& model, const FilterResult& filtered, const Ru
                     std::to_string(model.epoch_count()) + " epochs of dimension " +
                     std::to_string(model.state_dimension()) +
                     " (was the filter run on this model?)");
-  backward_pass_.run(filtered, result);
+  try {
+    backward_pass_.run(filtered, result);
+  } catch (const NumericalError& error) {
+    throw NumericalError("smoother.rts (node '" + context.node + "'): " + error.what());
+  }
 }
 
 }  // namespace estgraph::plugins

@@ -1,3 +1,3 @@
 estgraph_add_plugin(smoother_urts
-  SOURCES unscented_rts_smoother.cpp backward_recursion.cpp plugin_entry.cpp
+  SOURCES unscented_rts_smoother.cpp plugin_entry.cpp
   LINK estgraph_estimation)

@@ -93,13 +93,16 @@ void UnscentedRauchTungStriebelSmoother::run(const Model& model, const FilterRes
   }
   used_linear_prediction_ = linear != nullptr;
 
-  const auto who = [this] { return prefix(node_); };
   if (linear != nullptr || prediction_from_filter_) {
     // Linear dynamics: eqs. (17)–(18) as written, J_l = P_{l|l} A_lᵀ P_{l+1|l}⁻¹ with the
     // filter's own predicted moments (every Gaussian filter computes them exactly for a
     // linear model, and stores C = P_{l|l} A_lᵀ as its cross-covariance). Likewise with
     // prediction: from_filter for nonlinear dynamics.
-    backward_.run(filtered, result, who);
+    try {
+      backward_.run(filtered, result);
+    } catch (const NumericalError& error) {
+      throw NumericalError(prefix(node_) + ": " + error.what());
+    }
     return;
   }
 
@@ -113,19 +116,20 @@ void UnscentedRauchTungStriebelSmoother::run(const Model& model, const FilterRes
     const Eigen::VectorXd& x = filtered.filtered_mean[static_cast<size_t>(t - 1)];
     const Eigen::MatrixXd& P = filtered.filtered_covariance[static_cast<size_t>(t - 1)];
     if (!estimation::try_lower_cholesky(P, lower_)) {
-      try {
-        estimation::CholeskyFactorization factorization;  // names epoch and eigenvalue
-        factorization.compute(P, "filtered covariance P_{t|t}", t - 1);
-        lower_ = factorization.lower();
-      } catch (const NumericalError& error) {
-        throw NumericalError(prefix(node_) + ": " + error.what());
-      }
+      estimation::CholeskyFactorization factorization;  // throws, naming epoch and eigenvalue
+      factorization.compute(P, "filtered covariance P_{t|t}", t - 1);
+      lower_ = factorization.lower();
     }
     prediction_.predict_unscented(model, t, x, lower_, predicted_mean_, predicted_covariance_,
                                   cross_covariance_);
-    return PredictionView{&predicted_mean_, &predicted_covariance_, &cross_covariance_};
+    return estimation::PredictionView{&predicted_mean_, &predicted_covariance_,
+                                      &cross_covariance_};
   };
-  backward_.run(filtered, predict, result, who);
+  try {
+    backward_.run(filtered, predict, result);
+  } catch (const NumericalError& error) {
+    throw NumericalError(prefix(node_) + ": " + error.what());
+  }
 }
 
 }  // namespace estgraph::plugins

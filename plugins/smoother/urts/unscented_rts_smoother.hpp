@@ -28,12 +28,11 @@
 #include <vector>
 
 #include "estgraph/estimation/cholesky_factorization.hpp"
+#include "estgraph/estimation/rauch_tung_striebel.hpp"
 #include "estgraph/estimation/sigma_point_set.hpp"
 #include "estgraph/estimation/unscented_prediction.hpp"
 #include "estgraph/plugin.hpp"
 #include "estgraph/smoother.hpp"
-
-#include "backward_recursion.hpp"
 
 namespace estgraph::plugins {
 
@@ -60,7 +59,7 @@ class UnscentedRauchTungStriebelSmoother final : public Smoother {
   estimation::SigmaPointSet set_;
   estimation::UnscentedPrediction prediction_;
   Eigen::MatrixXd lower_;  ///< n x n, Cholesky factor of P_{t|t}
-  BackwardRecursion backward_;
+  estimation::RauchTungStriebelBackwardPass backward_;
   /// The recomputed prediction x_{t|t-1}, P_{t|t-1}, C_t of the current step.
   Eigen::VectorXd predicted_mean_;
   Eigen::MatrixXd predicted_covariance_, cross_covariance_;

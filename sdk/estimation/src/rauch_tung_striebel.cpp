@@ -3,71 +3,112 @@
 #include <string>
 
 #include "estgraph/error.hpp"
+#include "estgraph/estimation/cholesky_factorization.hpp"
 #include "estgraph/estimation/covariance.hpp"
+#include "estgraph/estimation/lower_cholesky.hpp"
 
 namespace estgraph::estimation {
 
 namespace {
-void resize_if_needed(std::vector<Eigen::MatrixXd>& entries, size_t count, Eigen::Index n) {
+void size_entries(std::vector<Eigen::MatrixXd>& entries, size_t count, Eigen::Index n) {
   entries.resize(count);
   for (auto& entry : entries) entry.resize(n, n);  // no-op when the size matches
 }
 }  // namespace
 
 void RauchTungStriebelBackwardPass::run(const FilterResult& filtered, SmootherResult& result) {
-  const int T = filtered.epoch_count();
-  if (T < 0) throw NumericalError("RTS smoother: the filter result is empty");
-  const size_t count = static_cast<size_t>(T + 1);
-  if (filtered.cross_covariance.size() != count || filtered.predicted_covariance.size() != count ||
-      filtered.filtered_covariance.size() != count || filtered.predicted_mean.size() != count)
-    throw NumericalError(
-        "RTS smoother: the filter result is incomplete (it needs filtered and predicted means "
-        "and covariances and the prediction cross-covariance for all " +
-        std::to_string(count) + " epochs)");
-  const Eigen::Index n = filtered.filtered_mean[T].size();
+  check_filtered(filtered, true);
+  prepare(filtered, result);
+  for (int t = filtered.epoch_count() - 1; t >= 0; --t) {
+    const size_t next = static_cast<size_t>(t + 1);
+    step(filtered, t,
+         PredictionView{&filtered.predicted_mean[next], &filtered.predicted_covariance[next],
+                        &filtered.cross_covariance[next]},
+         result);
+  }
+}
 
+void RauchTungStriebelBackwardPass::check_filtered(const FilterResult& filtered,
+                                                   bool needs_stored_prediction) const {
+  const int T = filtered.epoch_count();
+  if (T < 0) throw NumericalError("the filter result is empty (no epoch, not even the prior)");
+  const size_t count = static_cast<size_t>(T + 1);
+  const bool complete =
+      filtered.filtered_mean.size() == count && filtered.filtered_covariance.size() == count &&
+      (!needs_stored_prediction ||
+       (filtered.predicted_mean.size() == count && filtered.predicted_covariance.size() == count &&
+        filtered.cross_covariance.size() == count));
+  if (!complete)
+    throw NumericalError(
+        "the filter result is incomplete (the backward pass needs the filtered means and "
+        "covariances" +
+        std::string(needs_stored_prediction
+                        ? ", the predicted means and covariances and the prediction "
+                          "cross-covariance"
+                        : "") +
+        " for all " + std::to_string(count) + " epochs)");
+}
+
+void RauchTungStriebelBackwardPass::prepare(const FilterResult& filtered, SmootherResult& result) {
+  const int T = filtered.epoch_count();
+  const size_t count = static_cast<size_t>(T + 1), last = static_cast<size_t>(T);
+  const Eigen::Index n = filtered.filtered_mean[last].size();
   result.smoothed_mean.resize(count);
   for (auto& mean : result.smoothed_mean) mean.resize(n);
-  resize_if_needed(result.smoothed_covariance, count, n);
-  resize_if_needed(result.lag_one_covariance, count, n);
-  resize_if_needed(result.gain, count, n);
+  size_entries(result.smoothed_covariance, count, n);
+  size_entries(result.lag_one_covariance, count, n);
+  size_entries(result.gain, count, n);
+  lower_.resize(n, n);
   gain_transpose_.resize(n, n);
   covariance_step_.resize(n, n);
   product_.resize(n, n);
   mean_step_.resize(n);
 
-  result.smoothed_mean[T] = filtered.filtered_mean[T];
-  result.smoothed_covariance[T] = filtered.filtered_covariance[T];
-  result.gain[T].setZero();
+  result.smoothed_mean[last] = filtered.filtered_mean[last];
+  result.smoothed_covariance[last] = filtered.filtered_covariance[last];
+  result.gain[last].setZero();
   result.lag_one_covariance[0].setZero();
+}
 
-  for (int t = T - 1; t >= 0; --t) {
-    const Eigen::MatrixXd& predicted_next = filtered.predicted_covariance[t + 1];
-    if (filtered.cross_covariance[t + 1].rows() != n || predicted_next.rows() != n)
-      throw NumericalError("RTS smoother: epoch " + std::to_string(t + 1) +
-                           " of the filter result has the wrong state dimension");
-    predicted_factor_.compute(predicted_next, "predicted covariance P_{t|t-1}", t + 1);
-    // J_tᵀ = P_{t+1|t}⁻¹ C_{t+1}ᵀ (P_{t+1|t} is symmetric), eq. (18).
-    gain_transpose_ = filtered.cross_covariance[t + 1].transpose();
-    predicted_factor_.solve_in_place(gain_transpose_);
-    Eigen::MatrixXd& J = result.gain[t];
-    J = gain_transpose_.transpose();
-
-    // Smoothed mean, eq. (17).
-    mean_step_ = result.smoothed_mean[t + 1] - filtered.predicted_mean[t + 1];
-    result.smoothed_mean[t] = filtered.filtered_mean[t];
-    result.smoothed_mean[t].noalias() += J * mean_step_;
-
-    // Smoothed covariance.
-    covariance_step_ = result.smoothed_covariance[t + 1] - predicted_next;
-    product_.noalias() = J * covariance_step_;
-    result.smoothed_covariance[t] = filtered.filtered_covariance[t];
-    result.smoothed_covariance[t].noalias() += product_ * gain_transpose_;
-    symmetrize(result.smoothed_covariance[t]);
-
-    // Lag-one covariance Cov(x_{t+1}, x_t | y_{1:T}).
-    result.lag_one_covariance[t + 1].noalias() = result.smoothed_covariance[t + 1] * gain_transpose_;
+void RauchTungStriebelBackwardPass::step(const FilterResult& filtered, int t,
+                                         const PredictionView& prediction, SmootherResult& result) {
+  const size_t now = static_cast<size_t>(t), next = now + 1;
+  const Eigen::Index n = lower_.rows();
+  const Eigen::MatrixXd& P_predicted = *prediction.covariance;
+  const Eigen::MatrixXd& C = *prediction.cross_covariance;
+  if (P_predicted.rows() != n || P_predicted.cols() != n || C.rows() != n || C.cols() != n ||
+      prediction.mean->size() != n || filtered.filtered_mean[now].size() != n ||
+      filtered.filtered_covariance[now].rows() != n)
+    throw NumericalError("epoch " + std::to_string(t + 1) +
+                         " of the filter result has the wrong state dimension (expected " +
+                         std::to_string(n) + ")");
+  if (!try_lower_cholesky(P_predicted, lower_)) {
+    CholeskyFactorization factorization;  // failure path: throws, naming epoch and eigenvalue
+    factorization.compute(P_predicted, "predicted covariance P_{t|t-1}", t + 1);
+    lower_ = factorization.lower();  // borderline matrices the fast loop refused but LLT accepts
   }
+  // J_tᵀ = P_{t+1|t}⁻¹ C_{t+1}ᵀ by two triangular solves, eq. (18) in the general form.
+  gain_transpose_ = C.transpose();
+  lower_.triangularView<Eigen::Lower>().solveInPlace(gain_transpose_);
+  lower_.transpose().triangularView<Eigen::Upper>().solveInPlace(gain_transpose_);
+  Eigen::MatrixXd& J = result.gain[now];
+  J = gain_transpose_.transpose();
+
+  // x_{t|T}, eq. (17).
+  mean_step_ = result.smoothed_mean[next] - *prediction.mean;
+  result.smoothed_mean[now] = filtered.filtered_mean[now];
+  result.smoothed_mean[now].noalias() += J * mean_step_;
+
+  // P_{t|T} = P_{t|t} + J (P_{t+1|T} − P_{t+1|t}) Jᵀ, mirrored from the lower triangle.
+  covariance_step_ = result.smoothed_covariance[next] - P_predicted;
+  product_.noalias() = J * covariance_step_;
+  Eigen::MatrixXd& P_smoothed = result.smoothed_covariance[now];
+  P_smoothed = filtered.filtered_covariance[now];
+  P_smoothed.noalias() += product_ * gain_transpose_;
+  mirror_lower_triangle(P_smoothed);
+
+  // Lag-one covariance Cov(x_{t+1}, x_t | y_{1:T}) = P_{t+1|T} J_tᵀ.
+  result.lag_one_covariance[next].noalias() = result.smoothed_covariance[next] * gain_transpose_;
 }
 
 }  // namespace estgraph::estimation

@@ -11,6 +11,11 @@ namespace estgraph::estimation {
 /// P ← ½ (P + Pᵀ), in place; P is n x n.
 void symmetrize(Eigen::Ref<Eigen::MatrixXd> P);
 
+/// Copies the lower triangle of a square matrix to its upper triangle (exact symmetry).
+inline void mirror_lower_triangle(Eigen::Ref<Eigen::MatrixXd> M) {
+  M.triangularView<Eigen::StrictlyUpper>() = M.transpose();
+}
+
 /// P ← P − Wᵀ W, exactly symmetric (a rank-k update of the lower triangle, mirrored).
 /// P is n x n, W is k x n. This is the Kalman covariance update in square-root form:
 /// with S = L Lᵀ and W = L⁻¹ H P, P − P Hᵀ S⁻¹ H P = P − Wᵀ W.

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "estgraph/estimation/covariance.hpp"
 #include "estgraph/estimation/difference_normalization.hpp"
 #include "estgraph/estimation/sigma_point_set.hpp"
 
@@ -42,11 +43,6 @@ void center_sigma_points(const SigmaPointSet& set, Eigen::Ref<Eigen::MatrixXd> p
 inline void center_sigma_points(const SigmaPointSet& set, Eigen::Ref<Eigen::MatrixXd> points,
                                 Eigen::Ref<Eigen::VectorXd> mean) {
   center_sigma_points(set, points, mean, NoNormalization{});
-}
-
-/// Copies the lower triangle of a square matrix to its upper triangle (exact symmetry).
-inline void mirror_lower_triangle(Eigen::Ref<Eigen::MatrixXd> M) {
-  M.triangularView<Eigen::StrictlyUpper>() = M.transpose();
 }
 
 /// covariance (d x d) = Σ_i W^(c)_i δ_i δ_iᵀ, eqs. (11), (14) without the noise term, as one
