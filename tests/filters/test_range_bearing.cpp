@@ -277,9 +277,10 @@ TEST(RangeBearingFilters, BearingsAcrossPlusMinusPi) {
 }
 
 TEST(RangeBearingFilters, MonteCarloNeesAndNisConsistency) {
-  // 100 runs of 100 epochs (seeds of this test, not the host's); every sigma-point rule and the
-  // EKF. See consistency_statistics.hpp for the tests and why the time-averaged NEES band is
-  // only indicative.
+  // 100 runs of 100 epochs of the config's scenario (seeds of this test, not the host's);
+  // every sigma-point rule and the EKF. The default UKF must meet the criterion (both
+  // time-averaged bands); every filter must meet the NIS band and the two NEES tests that need
+  // no independence in time (see consistency_statistics.hpp).
   const int runs = 100, T = 100;
   estgraph::NullReporter reporter;
   auto ctx = context(reporter, "ukf");
@@ -289,11 +290,12 @@ TEST(RangeBearingFilters, MonteCarloNeesAndNisConsistency) {
   filters.emplace_back("filter.ukf cubature", make<UnscentedKalmanFilter>({{"sigma_points", text("cubature")}}));
   filters.emplace_back("filter.ekf", make<ExtendedKalmanFilter>());
   std::vector<ConsistencyStatistics> statistics(filters.size());
-  const auto truth_model = range_bearing_model({}, "truth");
+  const auto scenario = manoeuvring_target_scenario();
+  const auto truth_model = range_bearing_model(scenario, "truth");
   for (int run = 0; run < runs; ++run) {
     estgraph::Random random(estgraph::Random::derive(20260101, run));
     auto data = truth_model->simulate(T, 1.0, random);
-    auto model = range_bearing_model();
+    auto model = range_bearing_model(scenario);
     model->bind(data);
     for (size_t f = 0; f < filters.size(); ++f) {
       FilterResult r;
@@ -309,6 +311,8 @@ TEST(RangeBearingFilters, MonteCarloNeesAndNisConsistency) {
     EXPECT_GE(s.epochs_inside(), 88) << filters[f].first;
     EXPECT_LE(std::abs(s.nees() - s.n), s.run_interval()) << filters[f].first;
   }
+  EXPECT_GE(statistics[0].nees(), statistics[0].nees_low());
+  EXPECT_LE(statistics[0].nees(), statistics[0].nees_high());
 }
 
 TEST(RangeBearingFilters, CloseRangeUkfIsMoreConsistentThanEkf) {
@@ -344,4 +348,62 @@ TEST(RangeBearingFilters, CloseRangeUkfIsMoreConsistentThanEkf) {
   // Neither is exactly consistent here (a Gaussian filter cannot be); the UKF is closer.
   EXPECT_LT(std::abs(u.nees() - 4.0), std::abs(e.nees() - 4.0));
   EXPECT_LT(std::abs(u.nis() - 2.0), std::abs(e.nis() - 2.0));
+}
+
+TEST(RangeBearingFilters, LostDefinitenessInTheUpdateIsNamedWithAFix) {
+  // An agile target (q = 10 m²/s³) passing 25 m from the sensor, σ 5 m and 5 mrad: near the
+  // sensor the bearing is strongly nonlinear over the prior spread, and the default scaled
+  // rule (alpha = 1e-3, central covariance weight ≈ −1e6) makes S_t (eq. (14)) or P_{t|t}
+  // (eq. (16)) indefinite in some runs. The error must say where definiteness was lost and
+  // what to change; the suggested alpha: 1 and cubature rules must filter the same data.
+  const std::map<std::string, Value> scenario = {
+      {"range_sigma", real(5.0)}, {"bearing_sigma", real(0.005)}, {"acceleration_psd", real(10.0)},
+      {"initial_mean", vector(Eigen::Vector4d(-60.0, 25.0, 10.0, 0.0))},
+      {"initial_covariance", matrix(Eigen::MatrixXd(Eigen::Vector4d(1, 1, 0.1, 0.1).asDiagonal()))}};
+  estgraph::NullReporter reporter;
+  auto ctx = context(reporter, "filter");
+  auto ukf = make<UnscentedKalmanFilter>();
+  auto ukf_alpha_one = make<UnscentedKalmanFilter>({{"alpha", real(1.0)}});
+  auto cubature = make<UnscentedKalmanFilter>({{"sigma_points", text("cubature")}});
+  const auto truth_model = range_bearing_model(scenario, "truth");
+  int failures = 0, update_failures = 0, innovation_failures = 0;
+  for (int run = 0; run < 5000 && (update_failures == 0 || innovation_failures == 0); ++run) {
+    estgraph::Random random(estgraph::Random::derive(4242, run));
+    auto model = range_bearing_model(scenario);
+    model->bind(truth_model->simulate(20, 1.0, random));
+    FilterResult r;
+    try {
+      ukf->run(*model, ctx, r);
+      continue;
+    } catch (const estgraph::NumericalError& e) {
+      ++failures;
+      const std::string message = e.what();
+      EXPECT_NE(message.find("is not positive definite (smallest eigenvalue"), std::string::npos)
+          << message;
+      const bool update = message.find("covariance P_{t|t") != std::string::npos;
+      const bool innovation = message.find("innovation covariance S_t") != std::string::npos;
+      EXPECT_TRUE(update || innovation) << message;
+      update_failures += update;
+      innovation_failures += innovation;
+      if (update)
+        EXPECT_NE(message.find("it lost definiteness in the measurement update of epoch"),
+                  std::string::npos)
+            << message;
+      if (innovation)
+        EXPECT_NE(message.find("its sigma-point part sum W_c (Y - y)(Y - y)^T is indefinite"),
+                  std::string::npos)
+            << message;
+      EXPECT_NE(message.find("central covariance weight is -"), std::string::npos) << message;
+      EXPECT_NE(message.find("try alpha: 1, sigma_points: cubature, or repair: nearest_pd"),
+                std::string::npos)
+          << message;
+      if ((update && update_failures == 1) || (innovation && innovation_failures == 1))
+        std::printf("[definiteness] run %d: %s\n", run, message.c_str());
+    }
+    EXPECT_NO_THROW(ukf_alpha_one->run(*model, ctx, r)) << "run " << run;
+    EXPECT_NO_THROW(cubature->run(*model, ctx, r)) << "run " << run;
+  }
+  // Both ways of losing definiteness occur (eq. (16) and eq. (14)).
+  EXPECT_GE(update_failures, 1) << failures << " failures, none in P_{t|t}";
+  EXPECT_GE(innovation_failures, 1) << failures << " failures, none in S_t";
 }

@@ -1,5 +1,6 @@
 #include "unscented_kalman_filter.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -104,17 +105,45 @@ void UnscentedKalmanFilter::prepare(const Model& model, int max_measurements) {
 
 void UnscentedKalmanFilter::factor_covariance(Eigen::Ref<Eigen::MatrixXd> P,
                                               Eigen::Ref<Eigen::MatrixXd> L, const char* what,
-                                              int t) {
+                                              int t, const CovarianceOrigin& origin) {
   if (estimation::try_lower_cholesky(P, L)) return;  // the hot path
   // Failure path (allocates): CholeskyFactorization names the epoch and smallest eigenvalue.
   estimation::CholeskyFactorization factorization;
   try {
     factorization.compute(P, what, t);
   } catch (const NumericalError& error) {
-    repair_.repair(P, what, t, prefix(node_) + ": " + error.what());
+    repair_.repair(P, what, t, prefix(node_) + ": " + error.what() + explain_indefinite(origin));
     factorization.compute(P, what, t);
   }
   L = factorization.lower();  // borderline matrices the fast loop refused but LLT accepts
+}
+
+std::string UnscentedKalmanFilter::explain_indefinite(const CovarianceOrigin& origin) const {
+  const auto definite = [](const Eigen::MatrixXd& M) {
+    return Eigen::LLT<Eigen::MatrixXd>(M).info() == Eigen::Success;
+  };
+  // A negative central covariance weight (scaled rule, alpha² (n + kappa) < n) makes a
+  // sigma-point covariance an indefinite combination: Σ W^(c) δδᵀ, and P_xy S⁻¹ P_xyᵀ in
+  // eq. (16), can then exceed what they approximate on a strongly nonlinear function.
+  std::string fix = "try repair: nearest_pd, or check the model's noise covariances";
+  const double w0 = set_.center_covariance_weight();
+  if (w0 < 0.0) {
+    std::ostringstream text;
+    text.precision(3);
+    text << "the sigma-point rule's central covariance weight is " << w0
+         << ", which can do this on a strongly nonlinear measurement: try alpha: 1, "
+            "sigma_points: cubature, or repair: nearest_pd";
+    fix = text.str();
+  }
+  if (origin.updated != nullptr && origin.update_epoch >= 1 && !definite(*origin.updated))
+    return "; it lost definiteness in the measurement update of epoch " +
+           std::to_string(origin.update_epoch) + " (P - P_xy S^-1 P_xy^T, eq. (16)); " + fix;
+  if (origin.added_noise != nullptr) {
+    if (!definite(*origin.added_noise))
+      return "; the model's measurement noise covariance R_t is itself not positive definite";
+    return "; its sigma-point part sum W_c (Y - y)(Y - y)^T is indefinite (eq. (14)); " + fix;
+  }
+  return "";
 }
 
 void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
@@ -157,6 +186,7 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
   result.cross_covariance[0].setZero();
   result.log_likelihood = 0.0;
   repair_.begin_pass();
+  int last_update = 0;  // the latest epoch with a measurement update (for error messages)
 
   for (int t = 1; t <= T; ++t) {
     result.time[t] = model.epoch_time(t);
@@ -170,7 +200,9 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
                                  result.cross_covariance[t]);
     } else {
       factor_covariance(result.filtered_covariance[t - 1], state_lower_,
-                        "filtered covariance P_{t|t}", t - 1);
+                        "filtered covariance P_{t|t}", t - 1,
+                        {last_update == t - 1 ? &result.filtered_covariance[t - 1] : nullptr,
+                         last_update});
       prediction_.predict_unscented(model, t, result.filtered_mean[t - 1], state_lower_,
                                     x_predicted, P_predicted, result.cross_covariance[t]);
     }
@@ -192,7 +224,9 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
                       " x " + std::to_string(R.cols()));
 
     // --- update, eqs. (12)–(16), sigma points redrawn from N(x_{t|t-1}, P_{t|t-1}) -----------
-    factor_covariance(P_predicted, state_lower_, "predicted covariance P_{t|t-1}", t);
+    factor_covariance(P_predicted, state_lower_, "predicted covariance P_{t|t-1}", t,
+                      {linear != nullptr ? &result.filtered_covariance[t - 1] : nullptr,
+                       last_update});
     set_.generate(x_predicted, state_lower_, sigma_);
     auto Y = measured_.topRows(m);
     model.measure(t, sigma_, Y);  // eq. (12)
@@ -226,7 +260,7 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
     }
 
     auto L_S = innovation_lower_.topLeftCorner(m, m);
-    factor_covariance(S, L_S, "innovation covariance S_t", t);
+    factor_covariance(S, L_S, "innovation covariance S_t", t, {nullptr, 0, &R});
     // Square-root form of eqs. (15)–(16): W = L_S⁻¹ P_XYᵀ, e = L_S⁻¹ ν,
     // x = x⁻ + Wᵀ e, P = P⁻ − Wᵀ W (exactly symmetric).
     auto W = whitened_cross_.topRows(m);
@@ -240,6 +274,7 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
     P = P_predicted;
     P.noalias() -= W.transpose() * W;
     estimation::mirror_lower_triangle(P);
+    last_update = t;
     const double log_determinant = 2.0 * L_S.diagonal().array().log().sum();
     result.log_likelihood +=
         estimation::gaussian_log_density_from_whitened(m, log_determinant, e.squaredNorm());

@@ -55,10 +55,22 @@ class UnscentedKalmanFilter final : public Filter {
 
  private:
   void prepare(const Model& model, int max_measurements);
+  /// Where a covariance that is to be factored comes from, for the failure message.
+  struct CovarianceOrigin {
+    /// The measurement-updated covariance P is made from (P itself for a filtered covariance,
+    /// P_{t-1|t-1} for an exact linear prediction), and the epoch of that update (0: none).
+    const Eigen::MatrixXd* updated = nullptr;
+    int update_epoch = 0;
+    /// For S_t = Σ W^(c) δδᵀ + R_t: the noise covariance R_t.
+    const Eigen::MatrixXd* added_noise = nullptr;
+  };
   /// L ← chol(P) (lower, zeros above). On failure: NumericalError naming the matrix, the
-  /// epoch and the smallest eigenvalue, or — with repair: nearest_pd — P repaired in place.
+  /// epoch, the smallest eigenvalue and — from `origin` — where definiteness was lost and what
+  /// to change; or, with repair: nearest_pd, P repaired in place.
   void factor_covariance(Eigen::Ref<Eigen::MatrixXd> P, Eigen::Ref<Eigen::MatrixXd> L,
-                         const char* what, int t);
+                         const char* what, int t, const CovarianceOrigin& origin);
+  /// The failure path of factor_covariance: why P is not positive definite, "" if unknown.
+  std::string explain_indefinite(const CovarianceOrigin& origin) const;
 
   std::string node_;
   estimation::SigmaPointRule rule_;
