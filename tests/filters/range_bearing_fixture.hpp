@@ -17,6 +17,15 @@ inline std::shared_ptr<estgraph::plugins::RangeBearingModel> range_bearing_model
       make_parameters(estgraph::plugins::RangeBearingModel::manifest(), params, node));
 }
 
+/// The scenario of configs/examples/range_bearing_ukf.yaml and of the Monte Carlo consistency
+/// tests: a manoeuvring target (q = 10 m²/s³) seen by a precise sensor (range σ 1 m, bearing
+/// σ 1 mrad), so the NEES decorrelates within a few epochs and the independence assumed by
+/// the time-averaged NEES band nearly holds (see consistency_statistics.hpp).
+inline std::map<std::string, estgraph::Value> manoeuvring_target_scenario() {
+  return {{"range_sigma", real(1.0)}, {"bearing_sigma", real(0.001)},
+          {"acceleration_psd", real(10.0)}};
+}
+
 /// Simulates T epochs (Δt = 1 s) and binds a model with the same parameters to them.
 inline std::shared_ptr<estgraph::plugins::RangeBearingModel> simulated_range_bearing(
     int T, std::uint64_t seed, const std::map<std::string, estgraph::Value>& params = {}) {

@@ -63,10 +63,16 @@ TEST(FiltersThroughTheHost, RangeBearingUkfNeesAndNisInsideTheirChiSquareBands) 
   ASSERT_EQ(result.runs_completed, 100);
   ASSERT_EQ(ukf.runs, 100);
   ukf.print("filter.ukf on configs/examples/range_bearing_ukf.yaml (through the host)");
-  // NIS: the chi-square band is valid (white innovations).
+  // The criterion: time-averaged NIS and NEES inside their two-sided 95 % chi-square
+  // bands. The NIS band is exact for a consistent filter (white innovations); the NEES band
+  // treats the 100 x 100 values as independent, which the config's scenario is chosen to
+  // approximate (spread factor 1.17 measured over 4000 runs, so a consistent filter lands
+  // inside in about 90 % of campaigns; see consistency_statistics.hpp and docs/filters.md).
   EXPECT_GE(ukf.nis(), ukf.nis_low());
   EXPECT_LE(ukf.nis(), ukf.nis_high());
-  // NEES: the tests that hold for time-correlated errors (see consistency_statistics.hpp).
+  EXPECT_GE(ukf.nees(), ukf.nees_low());
+  EXPECT_LE(ukf.nees(), ukf.nees_high());
+  // Two NEES tests that need no independence in time.
   EXPECT_GE(ukf.epochs_inside(), 88);  // 95 % nominal; P(< 88 of 100 | consistent) < 1 %
   EXPECT_LE(std::abs(ukf.nees() - ukf.n), ukf.run_interval());
 }
