@@ -17,7 +17,7 @@ add_library(filter_test_support STATIC ${FILTER_TEST_PLUGIN_SOURCES})
 target_link_libraries(filter_test_support PUBLIC estgraph_estimation)
 
 foreach(name test_sigma_points test_linear_agreement test_range_bearing test_filter_errors test_filter_allocations test_nonstationary_growth
-    test_csv_measurements)
+    test_csv_measurements test_monte_carlo_consistency)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE filter_test_support GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -30,7 +30,7 @@ endforeach()
 # The configs through the host (framework::run_experiment with the build tree's plugins).
 if(TARGET estgraph_framework AND EXISTS ${PROJECT_SOURCE_DIR}/framework/include/estgraph/framework/experiment_runner.hpp)
   add_executable(test_filters_host test_filters_host.cpp)
-  target_link_libraries(test_filters_host PRIVATE estgraph_framework GTest::gtest_main)
+  target_link_libraries(test_filters_host PRIVATE estgraph_framework estgraph_estimation GTest::gtest_main)
   target_compile_definitions(test_filters_host PRIVATE
     ESTGRAPH_CONFIG_DIR="${ESTGRAPH_CONFIG_DIR}"
     ESTGRAPH_BUILD_PLUGIN_DIR="${ESTGRAPH_BUILD_PLUGIN_DIR}")

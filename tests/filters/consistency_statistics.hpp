@@ -1,100 +1,76 @@
 #pragma once
-// NEES/NIS consistency statistics of a Monte Carlo campaign (Bar-Shalom, Li & Kirubarajan
-// 2001, §5.4.2), accumulated run by run over epochs 1..T:
-//  - time-averaged NEES ε̄ = (1/(N T)) Σ_r Σ_t ε_rt with the band χ²(N T n)/(N T), and
-//    time-averaged NIS with χ²(Σ m_t)/(N T). The NIS band is valid (innovations of a consistent
-//    filter are white); the NEES band assumes the T values of a run are independent, which
-//    they are not (estimation errors are correlated in time), so it is too narrow.
+// NEES/NIS consistency statistics of a Monte Carlo campaign for the filter tests: per-epoch
+// NEES and NIS of each run computed here, independently of the sinks (Cholesky-free LLT
+// solves on the results), and fed to estimation::MonteCarloConsistency (Bar-Shalom, Li &
+// Kirubarajan 2001, §5.4.2), which holds the chi-square bands:
+//  - time-averaged NEES with the band χ²(N T n)/(N T), time-averaged NIS with χ²(Σ m_t)/(N T).
+//    The NIS band is exact (white innovations); the NEES band assumes the T values of a run
+//    independent, which they are not (estimation errors are correlated in time) — the
+//    range-bearing scenario is chosen so that this nearly holds (spread_factor());
 //  - two NEES tests that do not need that assumption: the N-run average at each epoch
 //    against χ²(N n)/N, and a Student-t interval for E[ε̄] from the N independent run means.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <boost/math/distributions/chi_squared.hpp>
-#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "estgraph/estimation/monte_carlo_consistency.hpp"
 #include "estgraph/filter.hpp"
 
 namespace filter_test {
 
 struct ConsistencyStatistics {
-  int runs = 0, T = 0, n = 0;
-  double nees_sum = 0.0, nis_sum = 0.0;
-  long nis_dof = 0;
-  std::vector<double> run_mean_nees;
-  std::vector<double> epoch_nees_sum;
+  estgraph::estimation::MonteCarloConsistency tests{0.95};
+  int runs = 0, n = 0;
 
   static double quadratic_form(const Eigen::VectorXd& r, const Eigen::MatrixXd& S) {
     return r.dot(S.llt().solve(r));
   }
 
   void add(const estgraph::FilterResult& r, const Eigen::MatrixXd& truth) {
-    T = r.epoch_count();
+    const int T = r.epoch_count();
     n = static_cast<int>(truth.rows());
-    epoch_nees_sum.resize(static_cast<size_t>(T + 1), 0.0);
-    double run_sum = 0.0;
+    std::vector<double> nees(static_cast<size_t>(T + 1), 0.0);
+    std::vector<double> nis(static_cast<size_t>(T + 1), std::numeric_limits<double>::quiet_NaN());
+    std::vector<int> m(static_cast<size_t>(T + 1), 0);
     for (int t = 1; t <= T; ++t) {
-      const double e = quadratic_form(r.filtered_mean[t] - truth.col(t), r.filtered_covariance[t]);
-      run_sum += e;
-      epoch_nees_sum[static_cast<size_t>(t)] += e;
-      if (r.innovation[t].size() > 0) {
-        nis_sum += quadratic_form(r.innovation[t], r.innovation_covariance[t]);
-        nis_dof += r.innovation[t].size();
-      }
+      nees[t] = quadratic_form(r.filtered_mean[t] - truth.col(t), r.filtered_covariance[t]);
+      m[t] = static_cast<int>(r.innovation[t].size());
+      if (m[t] > 0) nis[t] = quadratic_form(r.innovation[t], r.innovation_covariance[t]);
     }
-    nees_sum += run_sum;
-    run_mean_nees.push_back(run_sum / T);
+    tests.add_run(nees, nis, m, n);
     ++runs;
   }
 
-  double samples() const { return static_cast<double>(runs) * T; }
-  double nees() const { return nees_sum / samples(); }
-  double nis() const { return nis_sum / samples(); }
-  double nees_low() const {
-    return quantile(boost::math::chi_squared(samples() * n), 0.025) / samples();
-  }
-  double nees_high() const {
-    return quantile(boost::math::chi_squared(samples() * n), 0.975) / samples();
-  }
-  double nis_low() const {
-    return quantile(boost::math::chi_squared(static_cast<double>(nis_dof)), 0.025) / samples();
-  }
-  double nis_high() const {
-    return quantile(boost::math::chi_squared(static_cast<double>(nis_dof)), 0.975) / samples();
-  }
-  double epoch_low() const { return quantile(boost::math::chi_squared(runs * n), 0.025) / runs; }
-  double epoch_high() const { return quantile(boost::math::chi_squared(runs * n), 0.975) / runs; }
-  int epochs_inside() const {
-    int inside = 0;
-    for (int t = 1; t <= T; ++t) {
-      const double average = epoch_nees_sum[static_cast<size_t>(t)] / runs;
-      inside += average >= epoch_low() && average <= epoch_high();
-    }
-    return inside;
-  }
+  double nees() const { return tests.time_averaged_nees(); }
+  double nis() const { return tests.time_averaged_nis(); }
+  double nees_low() const { return tests.time_averaged_nees_band().low; }
+  double nees_high() const { return tests.time_averaged_nees_band().high; }
+  double nis_low() const { return tests.time_averaged_nis_band().low; }
+  double nis_high() const { return tests.time_averaged_nis_band().high; }
+  double epoch_low() const { return tests.epoch_average_nees_band().low; }
+  double epoch_high() const { return tests.epoch_average_nees_band().high; }
+  int epochs_inside() const { return tests.epochs_inside(); }
   /// Half width of the 95 % Student-t interval of E[ε̄] from the run means.
-  double run_interval() const {
-    double variance = 0.0;
-    for (double m : run_mean_nees) variance += (m - nees()) * (m - nees());
-    variance /= (runs - 1);
-    return quantile(boost::math::students_t(runs - 1), 0.975) * std::sqrt(variance / runs);
-  }
+  double run_interval() const { return tests.run_mean_interval(); }
 
   void print(const std::string& label) const {
+    const int T = tests.epoch_count();
     std::printf(
         "[consistency] %s, %d runs x %d epochs:\n"
         "  time-averaged NIS  %.4f, chi-square 95%% band [%.4f, %.4f] (mean m_t = %.2f) %s\n"
         "  time-averaged NEES %.4f, chi-square 95%% band [%.4f, %.4f] (n = %d) %s "
-        "(band assumes NEES independent in time)\n"
+        "(band assumes NEES independent in time; spread factor %.2f)\n"
         "  per-epoch %d-run NEES inside its band [%.3f, %.3f]: %d of %d epochs\n"
         "  run means of NEES: %.4f +- %.4f (95%% t-interval, must contain %d)\n",
-        label.c_str(), runs, T, nis(), nis_low(), nis_high(), nis_dof / samples(),
+        label.c_str(), runs, T, nis(), nis_low(), nis_high(), tests.measurements() / tests.epochs(),
         nis() >= nis_low() && nis() <= nis_high() ? "inside" : "OUTSIDE", nees(), nees_low(),
         nees_high(), n, nees() >= nees_low() && nees() <= nees_high() ? "inside" : "OUTSIDE",
-        runs, epoch_low(), epoch_high(), epochs_inside(), T, nees(), run_interval(), n);
+        tests.spread_factor(), runs, epoch_low(), epoch_high(), epochs_inside(), T, nees(),
+        run_interval(), n);
   }
 };
 
