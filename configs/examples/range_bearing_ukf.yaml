@@ -37,12 +37,15 @@ nodes:
   smoother: { plugin: smoother.urts }
   csv:      { plugin: sink.estimates_csv }
   metrics:  { plugin: sink.summary_metrics }
+  consistency: { plugin: sink.consistency }   # NEES/NIS chi-square tests over the campaign
 
 edges:
   - truth -> data -> model -> filter -> smoother -> csv
   - filter -> csv
   - filter -> metrics
   - smoother -> metrics
+  - filter -> consistency
+  - smoother -> consistency
 
 experiment:
   mode: monte_carlo

@@ -35,7 +35,7 @@ if(TARGET estgraph_framework AND EXISTS ${PROJECT_SOURCE_DIR}/framework/include/
     ESTGRAPH_CONFIG_DIR="${ESTGRAPH_CONFIG_DIR}"
     ESTGRAPH_BUILD_PLUGIN_DIR="${ESTGRAPH_BUILD_PLUGIN_DIR}")
   add_dependencies(test_filters_host filter_ukf filter_ekf smoother_urts smoother_rts
-    model_range_bearing model_nonstationary_growth source_model_simulation sink_estimates_csv
+    model_range_bearing model_nonstationary_growth source_model_simulation sink_estimates_csv sink_consistency
     sink_summary_metrics source_csv_measurements)
   gtest_discover_tests(test_filters_host)
 endif()

@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -75,6 +76,60 @@ TEST(FiltersThroughTheHost, RangeBearingUkfNeesAndNisInsideTheirChiSquareBands) 
   // Two NEES tests that need no independence in time.
   EXPECT_GE(ukf.epochs_inside(), 88);  // 95 % nominal; P(< 88 of 100 | consistent) < 1 %
   EXPECT_LE(std::abs(ukf.nees() - ukf.n), ukf.run_interval());
+
+  // The config's sink.consistency reports the same tests from its own NEES/NIS computation.
+  const std::string table = read_text(options.output_directory / "consistency.csv");
+  std::stringstream lines(table);
+  std::string header, row;
+  std::getline(lines, header);
+  bool found = false;
+  while (std::getline(lines, row)) {
+    std::vector<std::string> cells;
+    std::stringstream split(row);
+    for (std::string cell; std::getline(split, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 16u) << row;
+    if (cells[0] != "filter") continue;
+    found = true;
+    EXPECT_EQ(cells[1], "100");
+    EXPECT_NEAR(std::stod(cells[4]), ukf.nees(), 1e-12 * ukf.nees());
+    EXPECT_NEAR(std::stod(cells[5]), ukf.nees_low(), 1e-12);
+    EXPECT_NEAR(std::stod(cells[6]), ukf.nees_high(), 1e-12);
+    EXPECT_EQ(cells[7], "1");
+    EXPECT_NEAR(std::stod(cells[8]), ukf.nis(), 1e-12 * ukf.nis());
+    EXPECT_EQ(cells[11], "1");
+    EXPECT_EQ(std::stoi(cells[12]), ukf.epochs_inside());
+  }
+  EXPECT_TRUE(found) << table;
+  const std::string report = read_text(options.output_directory / "consistency.txt");
+  EXPECT_NE(report.find("node 'filter': 100 runs"), std::string::npos) << report;
+  EXPECT_NE(report.find("node 'smoother': 100 runs"), std::string::npos) << report;
+  EXPECT_TRUE(std::filesystem::exists(options.output_directory / "consistency_epochs.csv"));
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0)
+    EXPECT_GT(std::filesystem::file_size(options.output_directory / "consistency_nees.png"), 1000u);
+}
+
+TEST(FiltersThroughTheHost, ConsistencySinkWarnsWhenABandIsMissed) {
+  // The same graph with the estimator's measurement noise 30 % too small: the UKF becomes
+  // overconfident, both time-averaged statistics leave their bands, and the host collects
+  // the sink's warnings (it prints them; the numbers are in consistency.txt).
+  estgraph::framework::RunOptions options;
+  options.output_directory = scratch("overconfident");
+  options.runs = 40;
+  options.threads = 2;
+  options.quiet = true;
+  options.plugin_paths = {ESTGRAPH_BUILD_PLUGIN_DIR};
+  options.sets = {"model.range_sigma=0.7", "model.bearing_sigma=0.0007"};
+  const auto result = estgraph::framework::run_experiment(config("range_bearing_ukf.yaml"), options);
+  ASSERT_EQ(result.runs_completed, 40);
+  int nees_warnings = 0, nis_warnings = 0;
+  for (const std::string& warning : result.warnings) {
+    nees_warnings += warning.find("time-averaged NEES") != std::string::npos;
+    nis_warnings += warning.find("time-averaged NIS") != std::string::npos;
+  }
+  EXPECT_EQ(nees_warnings, 2);  // filter and smoother
+  EXPECT_EQ(nis_warnings, 2);
+  const std::string report = read_text(options.output_directory / "consistency.txt");
+  EXPECT_NE(report.find("OUTSIDE"), std::string::npos) << report;
 }
 
 TEST(FiltersThroughTheHost, SwitchingUkfToEkfIsAOneWordEditWithoutRebuild) {

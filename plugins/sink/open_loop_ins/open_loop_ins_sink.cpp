@@ -1,11 +1,11 @@
 #include "open_loop_ins_sink.hpp"
 
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "estgraph/error.hpp"
+#include "estgraph/gnuplot_figure.hpp"
 #include "estgraph/navigation/ins_data_set.hpp"
 #include "estgraph/navigation/rotation.hpp"
 #include "estgraph/navigation/strapdown_mechanization.hpp"
@@ -16,61 +16,23 @@ namespace nav = estgraph::navigation;
 
 namespace {
 
-/// Full path of an executable found on PATH, or empty.
-std::filesystem::path find_on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return {};
-  std::stringstream dirs(path);
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    const std::filesystem::path candidate = std::filesystem::path(dir) / name;
-    std::error_code ec;
-    const auto status = std::filesystem::status(candidate, ec);
-    if (!ec && std::filesystem::is_regular_file(status) &&
-        (status.permissions() & std::filesystem::perms::owner_exec) != std::filesystem::perms::none)
-      return candidate;
-  }
-  return {};
-}
-
-std::string shell_quoted(const std::filesystem::path& p) {
-  std::string s = "'";
-  for (char c : p.string()) s += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return s + "'";
-}
-
 /// Draws the three error panels; returns an empty string or the reason it could not.
 std::string draw_figure(const std::filesystem::path& csv, const std::filesystem::path& png) {
-  const std::filesystem::path gnuplot = find_on_path("gnuplot");
-  if (gnuplot.empty()) return "gnuplot not found on PATH; no figure drawn";
-  const std::filesystem::path script = png.parent_path() / (png.stem().string() + ".gp");
-  {
-    std::ofstream gp(script);
-    gp << "set terminal pngcairo size 1000,900\n"
-       << "set output '" << png.filename().string() << "'\n"
-       << "set datafile separator ','\n"
-       << "set termoption noenhanced\n"
-       << "set autoscale xfix\n"
-       << "set key autotitle columnhead\n"
-       << "set multiplot layout 3,1 title 'Open-loop INS error (estimate - truth)'\n"
-       << "set grid\nset xlabel 't [s]'\n"
-       << "set ylabel 'position [m]'\n"
-       << "plot for [c=2:4] '" << csv.filename().string() << "' using 1:c with lines\n"
-       << "set ylabel 'velocity [m/s]'\n"
-       << "plot for [c=5:7] '" << csv.filename().string() << "' using 1:c with lines\n"
-       << "set ylabel 'attitude [rad]'\n"
-       << "plot for [c=8:10] '" << csv.filename().string() << "' using 1:c with lines\n"
-       << "unset multiplot\n";
-  }
-  const std::string command = "cd " + shell_quoted(png.parent_path()) + " && " + shell_quoted(gnuplot) + " " +
-                              shell_quoted(script.filename()) + " > " +
-                              shell_quoted(png.stem().string() + ".gnuplot.log") + " 2>&1";
-  const int status = std::system(command.c_str());
-  if (status != 0)
-    return "gnuplot failed (exit status " + std::to_string(status) + "), see " +
-           (png.parent_path() / (png.stem().string() + ".gnuplot.log")).string();
-  return {};
+  std::ostringstream gp;
+  gp << "set datafile separator ','\n"
+     << "set termoption noenhanced\n"
+     << "set autoscale xfix\n"
+     << "set key autotitle columnhead\n"
+     << "set multiplot layout 3,1 title 'Open-loop INS error (estimate - truth)'\n"
+     << "set grid\nset xlabel 't [s]'\n"
+     << "set ylabel 'position [m]'\n"
+     << "plot for [c=2:4] '" << csv.filename().string() << "' using 1:c with lines\n"
+     << "set ylabel 'velocity [m/s]'\n"
+     << "plot for [c=5:7] '" << csv.filename().string() << "' using 1:c with lines\n"
+     << "set ylabel 'attitude [rad]'\n"
+     << "plot for [c=8:10] '" << csv.filename().string() << "' using 1:c with lines\n"
+     << "unset multiplot\n";
+  return draw_gnuplot_figure(png, gp.str(), 1000, 900);
 }
 
 }  // namespace

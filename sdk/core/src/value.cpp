@@ -1,6 +1,7 @@
 #include "estgraph/value.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "estgraph/error.hpp"
@@ -183,10 +184,16 @@ namespace {
 std::string format_real(double x) {
   if (std::isnan(x)) return ".nan";
   if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  std::string out = s.str();
+  // The shortest of 15..17 significant digits that reads back as the same double (0.95, not
+  // 0.94999999999999996), so resolved graphs stay exact and readable.
+  std::string out;
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::ostringstream s;
+    s.precision(digits);
+    s << x;
+    out = s.str();
+    if (std::strtod(out.c_str(), nullptr) == x) break;
+  }
   if (out.find_first_of(".eE") == std::string::npos) out += ".0";
   return out;
 }

@@ -1,0 +1,3 @@
+#include "consistency_sink.hpp"
+
+ESTGRAPH_PLUGIN(estgraph::plugins::ConsistencySink)
