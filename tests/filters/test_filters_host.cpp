@@ -44,14 +44,22 @@ std::filesystem::path scratch(const std::string& name) {
   return path;
 }
 
-}  // namespace
-
-TEST(FiltersThroughTheHost, RangeBearingUkfNeesAndNisInsideTheirChiSquareBands) {
+/// Quiet, two threads, plugins from the build tree, results in a fresh scratch folder;
+/// runs = 0 keeps the graph's own count.
+estgraph::framework::RunOptions host_options(const std::string& name, int runs = 0) {
   estgraph::framework::RunOptions options;
-  options.output_directory = scratch("range_bearing");
+  options.output_directory = scratch(name);
+  if (runs > 0) options.runs = runs;
   options.threads = 2;
   options.quiet = true;
   options.plugin_paths = {ESTGRAPH_BUILD_PLUGIN_DIR};
+  return options;
+}
+
+}  // namespace
+
+TEST(FiltersThroughTheHost, RangeBearingUkfNeesAndNisInsideTheirChiSquareBands) {
+  auto options = host_options("range_bearing");
   filter_test::ConsistencyStatistics ukf;
   options.on_run = [&](int, const std::vector<estgraph::ChainResult>& nodes) {
     const estgraph::ChainResult* filter = find_node(nodes, "filter");
@@ -112,12 +120,7 @@ TEST(FiltersThroughTheHost, ConsistencySinkWarnsWhenABandIsMissed) {
   // The same graph with the estimator's measurement noise 30 % too small: the UKF becomes
   // overconfident, both time-averaged statistics leave their bands, and the host collects
   // the sink's warnings (it prints them; the numbers are in consistency.txt).
-  estgraph::framework::RunOptions options;
-  options.output_directory = scratch("overconfident");
-  options.runs = 40;
-  options.threads = 2;
-  options.quiet = true;
-  options.plugin_paths = {ESTGRAPH_BUILD_PLUGIN_DIR};
+  auto options = host_options("overconfident", 40);
   options.sets = {"model.range_sigma=0.7", "model.bearing_sigma=0.0007"};
   const auto result = estgraph::framework::run_experiment(config("range_bearing_ukf.yaml"), options);
   ASSERT_EQ(result.runs_completed, 40);
@@ -150,12 +153,7 @@ TEST(FiltersThroughTheHost, SwitchingUkfToEkfIsAOneWordEditWithoutRebuild) {
 
   const auto run = [&](const std::filesystem::path& graph, const std::string& out,
                        std::vector<double>& likelihoods, std::vector<double>& first_mean) {
-    estgraph::framework::RunOptions options;
-    options.output_directory = scratch(out);
-    options.runs = 4;
-    options.threads = 2;
-    options.quiet = true;
-    options.plugin_paths = {ESTGRAPH_BUILD_PLUGIN_DIR};
+    auto options = host_options(out, 4);
     likelihoods.assign(4, 0.0);
     first_mean.assign(4, 0.0);
     options.on_run = [&](int r, const std::vector<estgraph::ChainResult>& nodes) {
@@ -184,12 +182,7 @@ TEST(FiltersThroughTheHost, SwitchingUkfToEkfIsAOneWordEditWithoutRebuild) {
 }
 
 TEST(FiltersThroughTheHost, NonstationaryGrowthExampleRuns) {
-  estgraph::framework::RunOptions options;
-  options.output_directory = scratch("nonstationary_growth");
-  options.runs = 10;
-  options.threads = 2;
-  options.quiet = true;
-  options.plugin_paths = {ESTGRAPH_BUILD_PLUGIN_DIR};
+  auto options = host_options("nonstationary_growth", 10);
   int calls = 0;
   double squared_error = 0.0;
   int samples = 0;
