@@ -11,7 +11,7 @@ add_library(tight_ins_gps_test_support STATIC takeoff_scenario.cpp consistency_c
   ${PROJECT_SOURCE_DIR}/plugins/model/tight_ins_gps/tight_ins_gps_model.cpp)
 target_include_directories(tight_ins_gps_test_support PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/plugins/model/tight_ins_gps)
-target_link_libraries(tight_ins_gps_test_support PUBLIC estgraph_navigation estgraph_framework)
+target_link_libraries(tight_ins_gps_test_support PUBLIC estgraph_navigation estgraph_estimation estgraph_framework)
 target_compile_definitions(tight_ins_gps_test_support PUBLIC
   ESTGRAPH_CONFIG_DIR="${ESTGRAPH_CONFIG_DIR}"
   ESTGRAPH_BUILD_PLUGIN_DIR="${ESTGRAPH_BUILD_PLUGIN_DIR}")

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "estgraph/error.hpp"
+#include "estgraph/estimation/monte_carlo_consistency.hpp"
 #include "estgraph/navigation/earth_model.hpp"
 #include "estgraph/random.hpp"
 #include "estgraph/run_context.hpp"
@@ -88,8 +89,9 @@ struct Accumulator {
       out.per_run = per_run;
       out.mean = sum;
       for (double& x : out.mean) x /= runs;
-      out.lower = chi_square_quantile(0.025, runs * d) / runs;
-      out.upper = chi_square_quantile(0.975, runs * d) / runs;
+      const estimation::ConsistencyBand band = estimation::chi_square_average_band(runs * d, runs, 0.95);
+      out.lower = band.low;
+      out.upper = band.high;
       return out;
     };
     s.horizontal = series(horizontal, 2, horizontal_runs);
@@ -130,36 +132,6 @@ double NeesSeries::standard_error() const {
   double squares = 0.0;
   for (double x : per_run) squares += (x - mean_value) * (x - mean_value);
   return std::sqrt(squares / (n - 1.0) / n);
-}
-
-double chi_square_quantile(double probability, double k) {
-  // Standard normal quantile (Acklam's rational approximation, |error| < 1.2e-9).
-  const double p = probability;
-  const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
-                      1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00};
-  const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                      6.680131188771972e+01, -1.328068155288572e+01};
-  const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-                      -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00};
-  const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00, 3.754408661907416e+00};
-  double z;
-  if (p < 0.02425) {
-    const double q = std::sqrt(-2.0 * std::log(p));
-    z = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
-  } else if (p > 1.0 - 0.02425) {
-    const double q = std::sqrt(-2.0 * std::log(1.0 - p));
-    z = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
-  } else {
-    const double q = p - 0.5;
-    const double r = q * q;
-    z = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
-        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
-  }
-  const double h = 2.0 / (9.0 * k);
-  const double w = 1.0 - h + z * std::sqrt(h);
-  return k * w * w * w;
 }
 
 struct CampaignAccumulator::State {

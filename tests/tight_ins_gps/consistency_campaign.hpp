@@ -72,9 +72,6 @@ CampaignResult run_ukf_campaign(const ScenarioData& scenario, int runs, std::uin
                                 bool theta_known, bool compensate_nominal,
                                 const std::string& filter = "filter.ukf");
 
-/// χ² quantile by the Wilson–Hilferty approximation (relative error < 1e-3 for k ≥ 10).
-double chi_square_quantile(double probability, double degrees_of_freedom);
-
 /// One line per series for the test log.
 void print_campaign(const char* title, const CampaignResult& result);
 
