@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "estgraph/framework/experiment_runner.hpp"
@@ -133,6 +134,59 @@ TEST(FiltersThroughTheHost, ConsistencySinkWarnsWhenABandIsMissed) {
   EXPECT_EQ(nis_warnings, 2);
   const std::string report = read_text(options.output_directory / "consistency.txt");
   EXPECT_NE(report.find("OUTSIDE"), std::string::npos) << report;
+}
+
+TEST(FiltersThroughTheHost, ConsistencySinkReportsEverySweepPoint) {
+  // A sweep of the estimator's range sigma (truth: 1 m): the tests run per sweep point, in
+  // each sweep-NN folder, and only the mis-tuned point warns.
+  std::string graph = read_text(config("range_bearing_ukf.yaml"));
+  const auto at = graph.find("  threads: 0");
+  ASSERT_NE(at, std::string::npos);
+  graph.insert(at, "  sweep: { parameter: model.range_sigma, values: [1.0, 0.5] }\n");
+  const auto folder = scratch("sweep_graph");
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "range_bearing_sweep.yaml") << graph;
+
+  auto options = host_options("sweep", 30);
+  const auto result = estgraph::framework::run_experiment(folder / "range_bearing_sweep.yaml", options);
+  ASSERT_EQ(result.runs_completed, 60);
+  for (const char* point : {"sweep-00", "sweep-01"}) {
+    const auto report = options.output_directory / point / "consistency.txt";
+    ASSERT_TRUE(std::filesystem::exists(report)) << report;
+    EXPECT_NE(read_text(report).find("node 'filter'"), std::string::npos);
+  }
+  EXPECT_EQ(read_text(options.output_directory / "sweep-00" / "consistency.txt").find("OUTSIDE"),
+            std::string::npos);
+  EXPECT_NE(read_text(options.output_directory / "sweep-01" / "consistency.txt").find("OUTSIDE"),
+            std::string::npos);
+  int warnings = 0;
+  for (const std::string& warning : result.warnings)
+    if (warning.find("time-averaged") != std::string::npos) {
+      ++warnings;
+      EXPECT_NE(warning.find("0.5"), std::string::npos) << warning;  // names the sweep point
+    }
+  EXPECT_GE(warnings, 2);
+}
+
+TEST(FiltersThroughTheHost, ConsistencySinkWithoutTruthWarnsAndWritesNothing) {
+  // Measurements from a CSV file without truth columns: no NEES, so nothing to test.
+  std::string graph = read_text(config("range_bearing_csv.yaml"));
+  ASSERT_NE(graph.find("truth_columns"), std::string::npos);
+  graph = std::regex_replace(graph, std::regex("\\n *truth_columns:[^\\n]*"), "");
+  graph = std::regex_replace(graph, std::regex("plugin: sink.summary_metrics"), "plugin: sink.consistency");
+  graph = std::regex_replace(graph, std::regex("path: data/"),
+                             "path: " + (config("data") / "").string());
+  const auto folder = scratch("no_truth_graph");
+  std::filesystem::create_directories(folder);
+  const auto copy = folder / "range_bearing_csv_no_truth.yaml";
+  std::ofstream(copy) << graph;
+  auto options = host_options("no_truth", 1);
+  const auto result = estgraph::framework::run_experiment(copy, options);
+  bool warned = false;
+  for (const std::string& warning : result.warnings)
+    warned |= warning.find("does not know the true states") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_FALSE(std::filesystem::exists(options.output_directory / "consistency.txt"));
 }
 
 TEST(FiltersThroughTheHost, SwitchingUkfToEkfIsAOneWordEditWithoutRebuild) {
