@@ -132,10 +132,18 @@ TEST_F(LinearAgreement, ExtendedFilterMatchesKalman) {
     filter->run(*model_, ctx_, ekf);
     const Agreement g = compare(ekf, kalman_);
     print((std::string("jacobians ") + source).c_str(), g);
-    // Central differences of a linear map are exact up to round-off O(ε |f| / h) with
-    // h ≈ 6e-6 · max(|x|, σ): about 1e-10 here.
-    EXPECT_LE(g.worst(), std::string(source) == "numerical" ? 1e-8 : 1e-9) << source;
+    // Central differences of a linear map are exact up to round-off O(ε |f| / h), with the
+    // default fourth-order stencil's h ≈ 7.4e-4 · max(|x|, σ): about 1e-11 here.
+    EXPECT_LE(g.worst(), 1e-9) << source;
   }
+  // The second-order stencil (h ≈ 6e-6 · max(|x|, σ)) loses about two more digits.
+  FilterResult ekf;
+  make<estgraph::plugins::ExtendedKalmanFilter>(
+      {{"jacobians", text("numerical")}, {"difference_order", text("second")}}, "ekf")
+      ->run(*model_, ctx_, ekf);
+  const Agreement g = compare(ekf, kalman_);
+  print("jacobians numerical, second order", g);
+  EXPECT_LE(g.worst(), 1e-8);
 }
 
 TEST_F(LinearAgreement, UnscentedSmootherMatchesRts) {

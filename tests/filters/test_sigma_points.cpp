@@ -210,6 +210,40 @@ TEST(NumericalJacobian, CentralDifferencesMatchAnalyticJacobian) {
   EXPECT_LE((J - analytic).cwiseAbs().maxCoeff(), 1e-9 * analytic.cwiseAbs().maxCoeff());
 }
 
+TEST(NumericalJacobian, FourthOrderStencilIsMoreAccurate) {
+  // g(x) = [exp(x0) sin(x1), x0 / (1 + x1²)] at (0.3, 1.1), each stencil at its default step.
+  const Eigen::Vector2d x(0.3, 1.1);
+  const auto g = [](const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> Y) {
+    for (Eigen::Index i = 0; i < X.cols(); ++i) {
+      Y(0, i) = std::exp(X(0, i)) * std::sin(X(1, i));
+      Y(1, i) = X(0, i) / (1.0 + X(1, i) * X(1, i));
+    }
+  };
+  const double d = 1.0 + x(1) * x(1);
+  Eigen::Matrix2d analytic;
+  analytic << std::exp(x(0)) * std::sin(x(1)), std::exp(x(0)) * std::cos(x(1)), 1.0 / d,
+      -2.0 * x(0) * x(1) / (d * d);
+  using estgraph::estimation::DifferenceOrder;
+  double error[2];
+  for (DifferenceOrder order : {DifferenceOrder::Second, DifferenceOrder::Fourth}) {
+    Eigen::VectorXd steps(2);
+    estgraph::estimation::central_difference_steps(
+        x, Eigen::VectorXd(), estgraph::estimation::default_relative_difference_step(order), steps);
+    const Eigen::Index count = estgraph::estimation::difference_point_count(2, order);
+    Eigen::MatrixXd points(2, count), values(2, count), J(2, 2);
+    estgraph::estimation::central_difference_jacobian(
+        x, steps, g, estgraph::estimation::NoNormalization{}, points, values, J, order);
+    error[order == DifferenceOrder::Fourth] =
+        (J - analytic).cwiseAbs().maxCoeff() / analytic.cwiseAbs().maxCoeff();
+  }
+  std::printf("[numerical jacobian] relative error: second order %.2e, fourth order %.2e\n",
+              error[0], error[1]);
+  // Expected orders ε^{2/3} ≈ 4e-11 and ε^{4/5} ≈ 3e-13 (this function: 4.2e-12, 2.3e-13).
+  EXPECT_LT(error[0], 1e-10);
+  EXPECT_LT(error[1], 1e-12);
+  EXPECT_LT(error[1], error[0] / 10.0);
+}
+
 TEST(NumericalJacobian, NormalizesAngleDifferences) {
   // d atan2(y, x)/dy at (−1, 0): −1/(x² + y²) · x... = x/(x²+y²) = −1, across the ±π cut.
   const Eigen::Vector2d x(-1.0, 0.0);

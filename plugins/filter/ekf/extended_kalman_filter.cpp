@@ -33,14 +33,25 @@ PluginManifest ExtendedKalmanFilter::manifest() {
               "Jacobians if it provides them, else A_t/H_t of linear models, else central "
               "differences; analytic = require the model's Jacobians; numerical = always "
               "central differences")
-      .real("difference_step", estimation::default_relative_difference_step(), "",
-            "Central differences: relative step h_i = difference_step x max(|x_i|, sqrt(P_ii))",
-            1e-12, 1e-1);
+      .choice("difference_order", "fourth", {"fourth", "second"},
+              "Central-difference stencil: fourth = (8 D_h - D_2h) / 12h, 4n points, error "
+              "O(h^4); second = D_h / 2h, 2n points, error O(h^2)")
+      .real("difference_step", 0.0, "",
+            "Central differences: relative step r, h_i = r x max(|x_i|, sqrt(P_ii)); 0 = the "
+            "step that balances truncation and round-off (eps^(1/5) = 7.4e-4 for fourth "
+            "order, eps^(1/3) = 6.1e-6 for second)",
+            0.0, 1e-1);
   return m;
 }
 
 ExtendedKalmanFilter::ExtendedKalmanFilter(const Parameters& params)
-    : node_(params.node()), relative_step_(params.real("difference_step")) {
+    : node_(params.node()),
+      order_(params.string("difference_order") == "second" ? estimation::DifferenceOrder::Second
+                                                            : estimation::DifferenceOrder::Fourth),
+      relative_step_(params.real("difference_step")) {
+  if (relative_step_ == 0.0) relative_step_ = estimation::default_relative_difference_step(order_);
+  if (!(relative_step_ >= 1e-12))
+    params.fail("difference_step", "must be 0 (automatic) or at least 1e-12");
   const std::string& source = params.string("jacobians");
   if (source == "auto") source_ = JacobianSource::Auto;
   else if (source == "analytic") source_ = JacobianSource::Analytic;
@@ -58,8 +69,8 @@ void ExtendedKalmanFilter::prepare(int n, int max_measurements) {
   predicted_measurement_.resize(max_measurements);
   steps_.resize(n);
   scale_.resize(n);
-  points_.resize(n, 2 * n);
-  values_.resize(std::max(n, max_measurements), 2 * n);
+  points_.resize(n, estimation::difference_point_count(n, order_));
+  values_.resize(std::max(n, max_measurements), estimation::difference_point_count(n, order_));
   if (innovation_factors_.size() < static_cast<size_t>(max_measurements + 1))
     innovation_factors_.resize(static_cast<size_t>(max_measurements + 1));
 }
@@ -136,7 +147,7 @@ void ExtendedKalmanFilter::run(const Model& model, const RunContext&, FilterResu
       };
       estimation::central_difference_jacobian(x_previous, steps_, evaluate,
                                               estimation::NoNormalization{}, points_,
-                                              values_.topRows(n), F_);
+                                              values_.topRows(n), F_, order_);
     }
     FP_.noalias() = *F * P_previous;
     P_predicted.noalias() = FP_ * F->transpose();
@@ -185,7 +196,7 @@ void ExtendedKalmanFilter::run(const Model& model, const RunContext&, FilterResu
         model.measure(t, points, values);
       };
       estimation::central_difference_jacobian(x_predicted, steps_, evaluate, normalize, points_,
-                                              values_.topRows(m), H_block);
+                                              values_.topRows(m), H_block, order_);
     }
     auto PHt = PHt_.leftCols(m);
     Eigen::MatrixXd& S = result.innovation_covariance[t];

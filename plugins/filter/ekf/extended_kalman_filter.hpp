@@ -11,15 +11,17 @@
 ///
 /// Jacobians (`jacobians: auto`): the model's analytic ones when it provides the Jacobians
 /// capability; otherwise A_t / H_t when it declares linear dynamics / measurements; otherwise
-/// central differences on the batched model functions (all 2n perturbed points in one call,
-/// steps ε^{1/3} · max(|x_i|, √P_ii)). `analytic` requires the capability, `numerical`
-/// always differentiates numerically. The log-likelihood is Σ log N(ν_t; 0, S_t).
+/// central differences on the batched model functions (all perturbed points in one call;
+/// `difference_order: fourth` (default) 4n points, steps ε^{1/5} · max(|x_i|, √P_ii), about
+/// 1e-11 relative error on smooth functions; `second` 2n points, steps ε^{1/3} · …, about
+/// 1e-9). `analytic` requires the capability, `numerical` always differentiates numerically. The log-likelihood is Σ log N(ν_t; 0, S_t).
 
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
 #include "estgraph/estimation/cholesky_factorization.hpp"
+#include "estgraph/estimation/numerical_jacobian.hpp"
 #include "estgraph/filter.hpp"
 #include "estgraph/plugin.hpp"
 
@@ -44,6 +46,7 @@ class ExtendedKalmanFilter final : public Filter {
 
   std::string node_;
   JacobianSource source_ = JacobianSource::Auto;
+  estimation::DifferenceOrder order_ = estimation::DifferenceOrder::Fourth;
   double relative_step_;
   JacobianUsed dynamics_used_ = JacobianUsed::Numerical;
   JacobianUsed measurement_used_ = JacobianUsed::Numerical;
@@ -58,8 +61,8 @@ class ExtendedKalmanFilter final : public Filter {
   Eigen::VectorXd whitened_innovation_;  ///< m_max
   Eigen::VectorXd predicted_measurement_;  ///< m_max
   Eigen::VectorXd steps_, scale_;   ///< n
-  Eigen::MatrixXd points_;          ///< n x 2n
-  Eigen::MatrixXd values_;          ///< max(n, m_max) x 2n
+  Eigen::MatrixXd points_;          ///< n x 4n (fourth order) or n x 2n
+  Eigen::MatrixXd values_;          ///< max(n, m_max) x (4n or 2n)
 };
 
 }  // namespace estgraph::plugins
