@@ -10,6 +10,7 @@ set(FILTER_TEST_PLUGIN_SOURCES
   ${PROJECT_SOURCE_DIR}/plugins/model/range_bearing/range_bearing_model.cpp
   ${PROJECT_SOURCE_DIR}/plugins/model/nonstationary_growth/nonstationary_growth_model.cpp
   ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements/csv_measurements_source.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/sink/consistency/consistency_sink.cpp
   ${PROJECT_SOURCE_DIR}/plugins/model/linear_gaussian/linear_gaussian_model.cpp
   ${PROJECT_SOURCE_DIR}/plugins/filter/kalman/kalman_filter.cpp
   ${PROJECT_SOURCE_DIR}/plugins/smoother/rts/rts_smoother.cpp)

@@ -4,12 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <limits>
 #include <vector>
 
 #include "estgraph/error.hpp"
 #include "estgraph/estimation/monte_carlo_consistency.hpp"
 #include "estgraph/random.hpp"
+#include "../../plugins/sink/consistency/consistency_sink.hpp"
+#include "filter_test_support.hpp"
 
 using estgraph::estimation::chi_square_average_band;
 using estgraph::estimation::MonteCarloConsistency;
@@ -122,4 +127,61 @@ TEST(MonteCarloConsistency, CorrelatedNeesShowsThePredictedSpreadFactor) {
               tests.spread_factor());
   EXPECT_NEAR(tests.time_averaged_nees(), 2.0, 0.02);
   EXPECT_NEAR(tests.spread_factor(), 2.134, 0.08);  // finite T and 2000 runs: ±3 %
+}
+
+namespace {
+std::filesystem::path campaign_folder(const std::string& name,
+                                      const std::vector<std::string>& run_files) {
+  const auto folder = std::filesystem::temp_directory_path() / ("estgraph_test_consistency_" + name);
+  std::filesystem::remove_all(folder);
+  for (size_t r = 0; r < run_files.size(); ++r) {
+    const auto run = folder / "runs" / ("run-000" + std::to_string(r));
+    std::filesystem::create_directories(run);
+    std::ofstream(run / "consistency_filter.csv") << run_files[r];
+  }
+  return folder;
+}
+}  // namespace
+
+TEST(ConsistencySink, SummarizesTheRunFilesOfAFolder) {
+  const std::string header =
+      "# sink.consistency: filtered estimates of node 'filter', state_dimension=2\n"
+      "epoch,time,nees,nis,m\n0,0,9,nan,0\n";
+  const auto folder = campaign_folder(
+      "good", {header + "1,1,1,0.5,1\n2,2,3,nan,0\n", header + "1,1,2,1.5,1\n2,2,2,1,1\n"});
+  filter_test::RecordingReporter reporter;
+  auto ctx = filter_test::context(reporter, "consistency");
+  ctx.output_directory = folder;
+  auto sink = filter_test::make<estgraph::plugins::ConsistencySink>({{"figure", filter_test::boolean(false)}});
+  sink->summarize(estgraph::CampaignSummary{}, ctx);
+  std::ifstream in(folder / "consistency.txt");
+  std::stringstream text;
+  text << in.rdbuf();
+  // NEES: (1 + 3 + 2 + 2) / 4 = 2, NIS: (0.5 + 1.5 + 1) / 4 = 0.75 over 3 measurements.
+  EXPECT_NE(text.str().find("node 'filter': 2 runs, 4 epochs in all, state dimension n = 2"),
+            std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("time-averaged NEES 2.0000"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("time-averaged NIS  0.7500"), std::string::npos) << text.str();
+  EXPECT_TRUE(std::filesystem::exists(folder / "consistency_epochs.csv"));
+}
+
+TEST(ConsistencySink, AnUnreadableRunFileNamesFileLineAndColumn) {
+  const std::string header =
+      "# sink.consistency: filtered estimates of node 'filter', state_dimension=2\n"
+      "epoch,time,nees,nis,m\n0,0,9,nan,0\n";
+  filter_test::RecordingReporter reporter;
+  auto ctx = filter_test::context(reporter, "consistency");
+  auto sink = filter_test::make<estgraph::plugins::ConsistencySink>();
+  const auto expect_error = [&](const std::string& file, const std::string& expected) {
+    ctx.output_directory = campaign_folder("bad", {file});
+    try {
+      sink->summarize(estgraph::CampaignSummary{}, ctx);
+      ADD_FAILURE() << "expected DataError for " << expected;
+    } catch (const estgraph::DataError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  expect_error(header + "1,1,abc,0.5,1\n", "consistency_filter.csv:4: 'abc' is not a number (column 3)");
+  expect_error(header + "1,1,2,0.5\n", "consistency_filter.csv:4: expected 5 columns (epoch, time, nees, nis, m), got 4");
+  expect_error("epoch,time,nees,nis,m\n0,0,1,nan,0\n", "no '# state_dimension=<n>' line");
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -52,14 +53,21 @@ RunSeries read_run_series(const fs::path& file) {
     if (line.empty()) continue;
     if (line[0] == '#') {  // "# state_dimension=<n>"
       const auto at = line.find("state_dimension=");
-      if (at != std::string::npos) series.state_dimension = std::stoi(line.substr(at + 16));
+      if (at != std::string::npos) series.state_dimension = std::atoi(line.c_str() + at + 16);
       continue;
     }
     if (line.compare(0, 5, "epoch") == 0) continue;  // header
     std::stringstream cells(line);
     std::string cell;
     std::vector<double> values;
-    while (std::getline(cells, cell, ',')) values.push_back(cell == "nan" ? std::nan("") : std::stod(cell));
+    while (std::getline(cells, cell, ',')) {
+      char* end = nullptr;
+      const double value = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || end != cell.c_str() + cell.size())
+        throw DataError(file.string() + ":" + std::to_string(line_number) + ": '" + cell +
+                        "' is not a number (column " + std::to_string(values.size() + 1) + ")");
+      values.push_back(value);
+    }
     if (values.size() != 5)
       throw DataError(file.string() + ":" + std::to_string(line_number) +
                       ": expected 5 columns (epoch, time, nees, nis, m), got " +
