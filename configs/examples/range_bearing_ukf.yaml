@@ -13,7 +13,7 @@ description: >
 # Why these numbers: the chi-square band of the time-averaged NEES, chi2(N T n)/(N T), treats
 # the N x T values as independent. Estimation errors are correlated in time, which widens the
 # real spread of the average by a factor sqrt(sum of the NEES autocorrelations). With a precise
-# sensor and an agile target the filter forgets within a few epochs and that factor is 1.17
+# sensor and an agile target the filter forgets within a few epochs and that factor is 1.18
 # (measured over 4000 runs); with the textbook sigma 5 m / 5 mrad, q = 0.1 m^2/s^3 it is 2.5
 # and even a perfectly consistent filter would leave the band in almost half the campaigns.
 # See docs/filters.md, "Consistency".

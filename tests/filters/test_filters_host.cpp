@@ -76,7 +76,7 @@ TEST(FiltersThroughTheHost, RangeBearingUkfNeesAndNisInsideTheirChiSquareBands) 
   // The criterion: time-averaged NIS and NEES inside their two-sided 95 % chi-square
   // bands. The NIS band is exact for a consistent filter (white innovations); the NEES band
   // treats the 100 x 100 values as independent, which the config's scenario is chosen to
-  // approximate (spread factor 1.17 measured over 4000 runs, so a consistent filter lands
+  // approximate (spread factor 1.18 measured over 4000 runs, so a consistent filter lands
   // inside in about 90 % of campaigns; see consistency_statistics.hpp and docs/filters.md).
   EXPECT_GE(ukf.nis(), ukf.nis_low());
   EXPECT_LE(ukf.nis(), ukf.nis_high());
