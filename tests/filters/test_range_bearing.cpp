@@ -7,7 +7,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-#include <boost/math/distributions/chi_squared.hpp>
 #include <cstdio>
 
 #include "../../plugins/filter/ekf/extended_kalman_filter.hpp"

@@ -151,7 +151,7 @@ void ExtendedKalmanFilter::run(const Model& model, const RunContext&, FilterResu
     }
     FP_.noalias() = *F * P_previous;
     P_predicted.noalias() = FP_ * F->transpose();
-    P_predicted.triangularView<Eigen::StrictlyUpper>() = P_predicted.transpose();
+    estimation::mirror_lower_triangle(P_predicted);
     P_predicted += model.process_noise(t);
     result.cross_covariance[t] = FP_.transpose();  // C = P Fᵀ
 
@@ -207,7 +207,7 @@ void ExtendedKalmanFilter::run(const Model& model, const RunContext&, FilterResu
       PHt.noalias() = P_predicted * H_block.transpose();
       S.noalias() = H_block * PHt;
     }
-    S.triangularView<Eigen::StrictlyUpper>() = S.transpose();
+    estimation::mirror_lower_triangle(S);
     S += R;
 
     Eigen::VectorXd& innovation = result.innovation[t];

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "estgraph/error.hpp"
+#include "estgraph/estimation/covariance.hpp"
 
 namespace estgraph::plugins {
 
@@ -25,7 +26,7 @@ void CovarianceRepair::repair(Eigen::Ref<Eigen::MatrixXd> P, const char* what, i
   const double floor = relative_floor_ * largest;
   P = solver.eigenvectors() * lambda.cwiseMax(floor).asDiagonal() *
       solver.eigenvectors().transpose();
-  P.triangularView<Eigen::StrictlyUpper>() = P.transpose();
+  estimation::mirror_lower_triangle(P);
   records_.push_back(Record{epoch, what, lambda.minCoeff()});
 }
 

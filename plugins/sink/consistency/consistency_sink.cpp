@@ -200,11 +200,13 @@ void ConsistencySink::summarize_folder(const fs::path& folder, const std::string
   table << "node,runs,epochs,state_dimension,time_averaged_nees,nees_low,nees_high,nees_inside,"
            "time_averaged_nis,nis_low,nis_high,nis_inside,epochs_inside,epoch_count,"
            "run_mean_interval,spread_factor\n";
+  // The figure shows every node whose per-epoch band is the first plotted node's: same T,
+  // N and n (the band depends on N and n only).
   std::vector<std::string> figure_nodes;
   std::vector<std::vector<double>> epoch_averages;
   std::vector<double> epoch_times;
   estimation::ConsistencyBand epoch_band;
-  int common_T = 0;
+  int common_T = 0, figure_runs = 0, figure_dimension = 0;
 
   for (const auto& [node, run_series] : series) {
     estimation::MonteCarloConsistency tests(confidence_);
@@ -261,9 +263,11 @@ void ConsistencySink::summarize_folder(const fs::path& folder, const std::string
                       fixed(nis, 4) + " outside its " + percent + " band [" +
                       fixed(nis_band.low, 4) + ", " + fixed(nis_band.high, 4) + "]");
 
-    if (T > 0 && (common_T == 0 || common_T == T) &&
-        (figure_nodes.empty() || tests.epoch_average_nees_band().low == epoch_band.low)) {
+    if (T > 0 && (figure_nodes.empty() ||
+                  (T == common_T && N == figure_runs && n == figure_dimension))) {
       common_T = T;
+      figure_runs = N;
+      figure_dimension = n;
       epoch_band = tests.epoch_average_nees_band();
       figure_nodes.push_back(node);
       epoch_averages.push_back(tests.epoch_average_nees());
@@ -292,8 +296,6 @@ void ConsistencySink::summarize_folder(const fs::path& folder, const std::string
   write(folder / "consistency_epochs.csv", epochs.str());
   if (!figure_) return;
 
-  const int N = static_cast<int>(series.at(figure_nodes.front()).size());
-  const int tests_dimension = series.at(figure_nodes.front()).front().state_dimension;
   const size_t columns = figure_nodes.size();
   std::ostringstream gp;
   gp << "set datafile separator ','\n"
@@ -301,12 +303,12 @@ void ConsistencySink::summarize_folder(const fs::path& folder, const std::string
      << "set key autotitle columnhead outside bottom center horizontal\n"
      << "set grid\nset autoscale xfix\n"
      << "set xlabel 'time [s]'\nset ylabel 'NEES'\n"
-     << "set title '" << N << "-run average NEES per epoch" << where << " and its " << percent
+     << "set title '" << figure_runs << "-run average NEES per epoch" << where << " and its " << percent
      << " band'\n"
      << "plot for [c=3:" << 2 + columns << "] 'consistency_epochs.csv' using 2:c with lines lw 1.5, "
      << "'' using 2:" << 3 + columns << " with lines dt 2 lc rgb 'black' title 'band', "
      << "'' using 2:" << 4 + columns << " with lines dt 2 lc rgb 'black' notitle, "
-     << tests_dimension << " with lines lc rgb 'gray' title 'n = " << tests_dimension << "'\n";
+     << figure_dimension << " with lines lc rgb 'gray' title 'n = " << figure_dimension << "'\n";
   const std::string problem = draw_gnuplot_figure(folder / "consistency_nees.png", gp.str(), 1000, 600);
   if (!problem.empty()) context.warning("sink.consistency: " + problem);
 }

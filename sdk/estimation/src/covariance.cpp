@@ -16,20 +16,14 @@ void symmetrize(Eigen::Ref<Eigen::MatrixXd> P) {
     }
 }
 
-namespace {
-void mirror_lower(Eigen::Ref<Eigen::MatrixXd> P) {
-  P.triangularView<Eigen::StrictlyUpper>() = P.transpose();
-}
-}  // namespace
-
 void subtract_gram(Eigen::Ref<Eigen::MatrixXd> P, const Eigen::Ref<const Eigen::MatrixXd>& W) {
   P.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose(), -1.0);
-  mirror_lower(P);
+  mirror_lower_triangle(P);
 }
 
 void add_gram(Eigen::Ref<Eigen::MatrixXd> P, const Eigen::Ref<const Eigen::MatrixXd>& W) {
   P.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose(), 1.0);
-  mirror_lower(P);
+  mirror_lower_triangle(P);
 }
 
 void joseph_update(Eigen::Ref<Eigen::MatrixXd> P, const Eigen::Ref<const Eigen::MatrixXd>& K,

@@ -111,33 +111,31 @@ int MonteCarloConsistency::epochs_inside() const {
   return inside;
 }
 
-double MonteCarloConsistency::run_mean_interval() const {
+double MonteCarloConsistency::run_mean_variance() const {
   const int N = runs();
-  if (N < 2) return kNaN;
   double mean = 0.0;
   for (double m : run_mean_nees_) mean += m;
   mean /= N;
   double variance = 0.0;
   for (double m : run_mean_nees_) variance += (m - mean) * (m - mean);
-  variance /= (N - 1);
+  return variance / (N - 1);
+}
+
+double MonteCarloConsistency::run_mean_interval() const {
+  const int N = runs();
+  if (N < 2) return kNaN;
   const boost::math::students_t distribution(N - 1);
-  return boost::math::quantile(distribution, 0.5 * (1.0 + confidence_)) * std::sqrt(variance / N);
+  return boost::math::quantile(distribution, 0.5 * (1.0 + confidence_)) *
+         std::sqrt(run_mean_variance() / N);
 }
 
 double MonteCarloConsistency::spread_factor() const {
   const int N = runs();
   if (N < 2) return kNaN;
-  double mean = 0.0, expected_variance = 0.0;
-  for (size_t r = 0; r < run_mean_nees_.size(); ++r) {
-    mean += run_mean_nees_[r];
-    expected_variance += 2.0 * n_ / run_epochs_[r];  // Var of a mean of T independent χ²(n)
-  }
-  mean /= N;
+  double expected_variance = 0.0;  // of a mean of T independent χ²(n), averaged over runs
+  for (double T : run_epochs_) expected_variance += 2.0 * n_ / T;
   expected_variance /= N;
-  double variance = 0.0;
-  for (double m : run_mean_nees_) variance += (m - mean) * (m - mean);
-  variance /= (N - 1);
-  return std::sqrt(variance / expected_variance);
+  return std::sqrt(run_mean_variance() / expected_variance);
 }
 
 }  // namespace estgraph::estimation

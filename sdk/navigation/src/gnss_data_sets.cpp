@@ -167,17 +167,37 @@ const std::vector<std::string>& spp_series_columns() {
   return names;
 }
 
+namespace {
+
+struct SolvedEpochs {
+  std::optional<KlobucharParameters> klobuchar;  ///< the ionosphere model used, if any
+  std::vector<SinglePointSolution> solutions;    ///< one per input epoch
+};
+
+/// SPP of every epoch with the corrections `options` ask for. Records the ionosphere model in
+/// `report` and, when the choice was left to the file and it has no Klobuchar parameters,
+/// warns with `without_ionosphere` (what that means for this data set).
+SolvedEpochs solve_epochs(const GnssRinexInput& input, const GnssDataSetOptions& options,
+                          GnssDataSetReport& report, const std::string& without_ionosphere) {
+  SolvedEpochs solved;
+  const SinglePointPositioningOptions settings = spp_options(input, options, solved.klobuchar);
+  const SinglePointPositioning spp(input.ephemerides, solved.klobuchar, settings);
+  solved.solutions = solve_all_epochs(input, spp);
+  report.ionosphere_model = solved.klobuchar ? "klobuchar" : "off";
+  if (options.ionosphere == IonosphereChoice::Automatic && !solved.klobuchar)
+    report.warnings.push_back("the navigation file " + input.navigation_path +
+                              " has no Klobuchar parameters: " + without_ionosphere);
+  return solved;
+}
+
+}  // namespace
+
 DataSet pseudorange_data_set(const GnssRinexInput& input, const GnssDataSetOptions& options,
                              GnssDataSetReport& report) {
-  std::optional<KlobucharParameters> klobuchar;
-  const SinglePointPositioningOptions spp_settings = spp_options(input, options, klobuchar);
-  const SinglePointPositioning spp(input.ephemerides, klobuchar, spp_settings);
-  const std::vector<SinglePointSolution> solutions = solve_all_epochs(input, spp);
-  report.ionosphere_model = klobuchar ? "klobuchar" : "off";
-  if (options.ionosphere == IonosphereChoice::Automatic && !klobuchar) {
-    report.warnings.push_back("the navigation file " + input.navigation_path +
-                              " has no Klobuchar parameters: no ionospheric delays (column ionosphere_delay is 0)");
-  }
+  const SolvedEpochs solved = solve_epochs(
+      input, options, report, "no ionospheric delays (column ionosphere_delay is 0)");
+  const std::optional<KlobucharParameters>& klobuchar = solved.klobuchar;
+  const std::vector<SinglePointSolution>& solutions = solved.solutions;
 
   DataSet data;
   common_attributes(input, options, report.ionosphere_model, data);
@@ -258,15 +278,8 @@ DataSet pseudorange_data_set(const GnssRinexInput& input, const GnssDataSetOptio
 
 DataSet position_fix_data_set(const GnssRinexInput& input, const GnssDataSetOptions& options, bool geodetic,
                               GnssDataSetReport& report) {
-  std::optional<KlobucharParameters> klobuchar;
-  const SinglePointPositioningOptions spp_settings = spp_options(input, options, klobuchar);
-  const SinglePointPositioning spp(input.ephemerides, klobuchar, spp_settings);
-  const std::vector<SinglePointSolution> solutions = solve_all_epochs(input, spp);
-  report.ionosphere_model = klobuchar ? "klobuchar" : "off";
-  if (options.ionosphere == IonosphereChoice::Automatic && !klobuchar) {
-    report.warnings.push_back("the navigation file " + input.navigation_path +
-                              " has no Klobuchar parameters: SPP without ionospheric correction");
-  }
+  const std::vector<SinglePointSolution> solutions =
+      solve_epochs(input, options, report, "SPP without ionospheric correction").solutions;
   DataSet data;
   common_attributes(input, options, report.ionosphere_model, data);
   data.attributes["gnss.fix_coordinates"] = Value::string(geodetic ? "geodetic" : "ecef");

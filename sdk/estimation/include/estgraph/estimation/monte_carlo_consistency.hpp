@@ -72,6 +72,9 @@ class MonteCarloConsistency {
   double spread_factor() const;
 
  private:
+  /// Sample variance (N − 1) of the run means; needs 2 runs.
+  double run_mean_variance() const;
+
   double confidence_;
   int n_ = 0;
   int common_T_ = 0;  ///< 0 before the first run, −1 when runs differ
