@@ -1,7 +1,6 @@
 #include "unscented_rts_smoother.hpp"
 
 #include "estgraph/error.hpp"
-#include "estgraph/estimation/lower_cholesky.hpp"
 
 namespace estgraph::plugins {
 
@@ -115,11 +114,7 @@ void UnscentedRauchTungStriebelSmoother::run(const Model& model, const FilterRes
   const auto predict = [&](int t) {
     const Eigen::VectorXd& x = filtered.filtered_mean[static_cast<size_t>(t - 1)];
     const Eigen::MatrixXd& P = filtered.filtered_covariance[static_cast<size_t>(t - 1)];
-    if (!estimation::try_lower_cholesky(P, lower_)) {
-      estimation::CholeskyFactorization factorization;  // throws, naming epoch and eigenvalue
-      factorization.compute(P, "filtered covariance P_{t|t}", t - 1);
-      lower_ = factorization.lower();
-    }
+    estimation::factor_lower_cholesky(P, lower_, "filtered covariance P_{t|t}", t - 1);
     prediction_.predict_unscented(model, t, x, lower_, predicted_mean_, predicted_covariance_,
                                   cross_covariance_);
     return estimation::PredictionView{&predicted_mean_, &predicted_covariance_,

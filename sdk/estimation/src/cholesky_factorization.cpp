@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "estgraph/error.hpp"
+#include "estgraph/estimation/lower_cholesky.hpp"
 
 namespace estgraph::estimation {
 
@@ -73,6 +74,14 @@ void CholeskyFactorization::solve_upper_in_place(Eigen::Ref<Eigen::MatrixXd> B) 
 
 double CholeskyFactorization::log_determinant() const {
   return 2.0 * lower_.diagonal().array().log().sum();
+}
+
+void factor_lower_cholesky(const Eigen::Ref<const Eigen::MatrixXd>& P,
+                           Eigen::Ref<Eigen::MatrixXd> L, const char* what, int epoch) {
+  if (try_lower_cholesky(P, L)) return;
+  CholeskyFactorization factorization;
+  factorization.compute(P, what, epoch);
+  L = factorization.lower();
 }
 
 }  // namespace estgraph::estimation

@@ -5,7 +5,6 @@
 #include "estgraph/error.hpp"
 #include "estgraph/estimation/cholesky_factorization.hpp"
 #include "estgraph/estimation/covariance.hpp"
-#include "estgraph/estimation/lower_cholesky.hpp"
 
 namespace estgraph::estimation {
 
@@ -82,11 +81,7 @@ void RauchTungStriebelBackwardPass::step(const FilterResult& filtered, int t,
     throw NumericalError("epoch " + std::to_string(t + 1) +
                          " of the filter result has the wrong state dimension (expected " +
                          std::to_string(n) + ")");
-  if (!try_lower_cholesky(P_predicted, lower_)) {
-    CholeskyFactorization factorization;  // failure path: throws, naming epoch and eigenvalue
-    factorization.compute(P_predicted, "predicted covariance P_{t|t-1}", t + 1);
-    lower_ = factorization.lower();  // borderline matrices the fast loop refused but LLT accepts
-  }
+  factor_lower_cholesky(P_predicted, lower_, "predicted covariance P_{t|t-1}", t + 1);
   // J_tᵀ = P_{t+1|t}⁻¹ C_{t+1}ᵀ by two triangular solves, eq. (18) in the general form.
   gain_transpose_ = C.transpose();
   lower_.triangularView<Eigen::Lower>().solveInPlace(gain_transpose_);

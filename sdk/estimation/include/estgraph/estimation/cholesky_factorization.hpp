@@ -39,4 +39,11 @@ class CholeskyFactorization {
   Eigen::MatrixXd lower_;
 };
 
+/// L (n x n) ← the lower Cholesky factor of P without allocating (the fast loop of
+/// lower_cholesky.hpp, for hot paths). When the loop refuses P this does what compute() does:
+/// it throws the NumericalError naming `what`, `epoch` and the smallest eigenvalue, or, for a
+/// borderline matrix Eigen's LLT still accepts, returns that factor (allocating, once).
+void factor_lower_cholesky(const Eigen::Ref<const Eigen::MatrixXd>& P,
+                           Eigen::Ref<Eigen::MatrixXd> L, const char* what, int epoch);
+
 }  // namespace estgraph::estimation
