@@ -13,9 +13,7 @@ namespace estgraph::plugins {
 
 namespace {
 
-std::string prefix(const std::string& node) {
-  return node.empty() ? std::string("filter.ekf") : "filter.ekf (node '" + node + "')";
-}
+std::string prefix(const std::string& node) { return node_label("filter.ekf", node); }
 
 }  // namespace
 

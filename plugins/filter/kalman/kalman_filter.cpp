@@ -25,7 +25,7 @@ void KalmanFilter::run(const Model& model, const RunContext& context, FilterResu
   const LinearMeasurement* measurement = model.linear_measurement();
   if (dynamics == nullptr || measurement == nullptr)
     throw CapabilityError(
-        "filter.kalman (node '" + context.node + "') needs a linear model, but the model " +
+        node_label("filter.kalman", context.node) + " needs a linear model, but the model " +
         "does not provide " +
         (dynamics == nullptr && measurement == nullptr
              ? std::string("LinearDynamics (A_t, C_t, u_t) nor LinearMeasurement (H_t)")
@@ -60,7 +60,7 @@ void KalmanFilter::run(const Model& model, const RunContext& context, FilterResu
     const Eigen::MatrixXd& Q = model.process_noise(t);
     if (A.rows() != n || A.cols() != n || Q.rows() != n || Q.cols() != n || C.rows() != n ||
         C.cols() != theta_.size())
-      throw DataError("filter.kalman (node '" + context.node + "'): at epoch " +
+      throw DataError(node_label("filter.kalman", context.node) + ": at epoch " +
                       std::to_string(t) + " the model gives A " + std::to_string(A.rows()) + "x" +
                       std::to_string(A.cols()) + ", C " + std::to_string(C.rows()) + "x" +
                       std::to_string(C.cols()) + ", Q " + std::to_string(Q.rows()) + "x" +
@@ -91,7 +91,7 @@ void KalmanFilter::run(const Model& model, const RunContext& context, FilterResu
     const Eigen::MatrixXd& R = model.measurement_noise(t);
     const Eigen::VectorXd& y = model.measurement(t);
     if (H.rows() != m || H.cols() != n || R.rows() != m || R.cols() != m || y.size() != m)
-      throw DataError("filter.kalman (node '" + context.node + "'): at epoch " +
+      throw DataError(node_label("filter.kalman", context.node) + ": at epoch " +
                       std::to_string(t) + " the model gives m_t = " + std::to_string(m) +
                       " but y has " + std::to_string(y.size()) + " entries, H is " +
                       std::to_string(H.rows()) + "x" + std::to_string(H.cols()) + ", R is " +

@@ -23,9 +23,7 @@ UnscentedKalmanFilter::LinearPrediction parse_linear_prediction(const Parameters
   params.fail("linear_prediction", "expected auto, on or off, got '" + value + "'");
 }
 
-std::string prefix(const std::string& node) {
-  return node.empty() ? std::string("filter.ukf") : "filter.ukf (node '" + node + "')";
-}
+std::string prefix(const std::string& node) { return node_label("filter.ukf", node); }
 
 }  // namespace
 

@@ -224,7 +224,7 @@ void LinearGaussianModel::update_offset() { offset_ = u_ - C_ * theta_; }
 
 void LinearGaussianModel::set_parameters(const Eigen::VectorXd& theta) {
   if (theta.size() != theta_.size())
-    throw ConfigError("model.linear_gaussian (node '" + node_ + "'): set_parameters got " +
+    throw ConfigError(node_label("model.linear_gaussian", node_) + ": set_parameters got " +
                       std::to_string(theta.size()) + " values, the model has p = " +
                       std::to_string(theta_.size()) + " parameters");
   theta_ = theta;
@@ -245,7 +245,7 @@ int LinearGaussianModel::selection_index(const std::vector<int>& rows) {
 }
 
 void LinearGaussianModel::bind(DataSetPtr data) {
-  if (!data) throw DataError("model.linear_gaussian (node '" + node_ + "'): bound to no data set");
+  if (!data) throw DataError(node_label("model.linear_gaussian", node_) + ": bound to no data set");
   const int m = static_cast<int>(H_.rows());
   selections_.clear();
   selection_lookup_.clear();
@@ -254,7 +254,7 @@ void LinearGaussianModel::bind(DataSetPtr data) {
   for (int t = 1; t <= data->epoch_count(); ++t) {
     const MeasurementEpoch& epoch = data->epoch(t);
     const auto where = [&]() {
-      return "model.linear_gaussian (node '" + node_ + "'): data set '" + data->name +
+      return node_label("model.linear_gaussian", node_) + ": data set '" + data->name +
              "', epoch " + std::to_string(t) + ": ";
     };
     const Eigen::Index size = epoch.y.size();
@@ -292,7 +292,7 @@ void LinearGaussianModel::bind(DataSetPtr data) {
 
 const DataSet& LinearGaussianModel::data() const {
   if (!data_)
-    throw Error("model.linear_gaussian (node '" + node_ + "'): not bound to a data set");
+    throw Error(node_label("model.linear_gaussian", node_) + ": not bound to a data set");
   return *data_;
 }
 
@@ -349,7 +349,7 @@ void LinearGaussianModel::measure(int t, const Eigen::Ref<const Eigen::MatrixXd>
                                   Eigen::Ref<Eigen::MatrixXd> y) const {
   const Eigen::MatrixXd& H = measurement_matrix(t);
   if (y.rows() != H.rows() || y.cols() != x.cols())
-    throw DataError("model.linear_gaussian (node '" + node_ + "'): measure at epoch " +
+    throw DataError(node_label("model.linear_gaussian", node_) + ": measure at epoch " +
                     std::to_string(t) + " got an output of " + std::to_string(y.rows()) + "x" +
                     std::to_string(y.cols()) + ", expected " + std::to_string(H.rows()) + "x" +
                     std::to_string(x.cols()));

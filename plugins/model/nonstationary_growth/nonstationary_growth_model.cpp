@@ -72,10 +72,10 @@ double NonstationaryGrowthModel::transition(int t, double x) const {
 
 void NonstationaryGrowthModel::bind(DataSetPtr data) {
   if (!data)
-    throw DataError("model.nonstationary_growth (node '" + node_ + "'): bound to no data set");
+    throw DataError(node_label("model.nonstationary_growth", node_) + ": bound to no data set");
   for (int t = 1; t <= data->epoch_count(); ++t) {
     const MeasurementEpoch& epoch = data->epoch(t);
-    const std::string where = "model.nonstationary_growth (node '" + node_ + "'): data set '" +
+    const std::string where = node_label("model.nonstationary_growth", node_) + ": data set '" +
                               data->name + "', epoch " + std::to_string(t) + ": ";
     if (epoch.y.size() > 1)
       throw DataError(where + "y has " + std::to_string(epoch.y.size()) +
@@ -90,7 +90,7 @@ void NonstationaryGrowthModel::bind(DataSetPtr data) {
 
 const DataSet& NonstationaryGrowthModel::data() const {
   if (!data_)
-    throw Error("model.nonstationary_growth (node '" + node_ + "'): not bound to a data set");
+    throw Error(node_label("model.nonstationary_growth", node_) + ": not bound to a data set");
   return *data_;
 }
 
@@ -138,7 +138,7 @@ const Eigen::MatrixXd& NonstationaryGrowthModel::measurement_noise(int t) const 
 void NonstationaryGrowthModel::measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& x,
                                        Eigen::Ref<Eigen::MatrixXd> y) const {
   if (y.rows() != measurement_dimension(t) || y.cols() != x.cols())
-    throw DataError("model.nonstationary_growth (node '" + node_ + "'): measure at epoch " +
+    throw DataError(node_label("model.nonstationary_growth", node_) + ": measure at epoch " +
                     std::to_string(t) + " got a " + std::to_string(y.rows()) + "x" +
                     std::to_string(y.cols()) + " output for " + std::to_string(x.cols()) +
                     " points and " + std::to_string(measurement_dimension(t)) + " measurements");

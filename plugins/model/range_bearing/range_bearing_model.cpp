@@ -178,7 +178,7 @@ int RangeBearingModel::selection_index(const std::vector<int>& ids) {
 }
 
 void RangeBearingModel::bind(DataSetPtr data) {
-  if (!data) throw DataError("model.range_bearing (node '" + node_ + "'): bound to no data set");
+  if (!data) throw DataError(node_label("model.range_bearing", node_) + ": bound to no data set");
   const int id_count = 2 * sensor_count();
   selections_.clear();
   selection_lookup_.clear();
@@ -191,7 +191,7 @@ void RangeBearingModel::bind(DataSetPtr data) {
   for (int t = 1; t <= data->epoch_count(); ++t) {
     const MeasurementEpoch& epoch = data->epoch(t);
     const auto where = [&]() {
-      return "model.range_bearing (node '" + node_ + "'): data set '" + data->name + "', epoch " +
+      return node_label("model.range_bearing", node_) + ": data set '" + data->name + "', epoch " +
              std::to_string(t) + ": ";
     };
     const double dt = epoch.time - previous_time;
@@ -233,7 +233,7 @@ void RangeBearingModel::bind(DataSetPtr data) {
 }
 
 const DataSet& RangeBearingModel::data() const {
-  if (!data_) throw Error("model.range_bearing (node '" + node_ + "'): not bound to a data set");
+  if (!data_) throw Error(node_label("model.range_bearing", node_) + ": not bound to a data set");
   return *data_;
 }
 
@@ -318,7 +318,7 @@ void RangeBearingModel::measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& 
                                 Eigen::Ref<Eigen::MatrixXd> y) const {
   const Selection& s = selection(t);
   if (x.rows() != 4 || y.rows() != static_cast<Eigen::Index>(s.ids.size()) || y.cols() != x.cols())
-    throw DataError("model.range_bearing (node '" + node_ + "'): measure at epoch " +
+    throw DataError(node_label("model.range_bearing", node_) + ": measure at epoch " +
                     std::to_string(t) + " got " + std::to_string(x.rows()) + "x" +
                     std::to_string(x.cols()) + " states and a " + std::to_string(y.rows()) + "x" +
                     std::to_string(y.cols()) + " output, expected 4 x N and " +
@@ -365,7 +365,7 @@ const std::vector<int>& RangeBearingModel::simulated_ids(int t) const {
 
 DataSetPtr RangeBearingModel::simulate(int epochs, double time_step, Random& random) const {
   if (!(time_step > 0.0))
-    throw ConfigError("model.range_bearing (node '" + node_ + "'): simulation time step must be > 0, got " +
+    throw ConfigError(node_label("model.range_bearing", node_) + ": simulation time step must be > 0, got " +
                       number(time_step));
   const Transition transition = make_transition(time_step);
   auto noise_by_ids = std::make_shared<std::map<std::vector<int>, Eigen::MatrixXd>>();

@@ -68,7 +68,7 @@ void EstimatesCsvSink::consume(const std::vector<ChainResult>& inputs, const Run
     const std::filesystem::path path = context.output_directory / (chain.node + "_estimates.csv");
     std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "w"));
     if (!file)
-      throw DataError("sink.estimates_csv (node '" + context.node + "'): cannot write " +
+      throw DataError(node_label("sink.estimates_csv", context.node) + ": cannot write " +
                       path.string() + ": " + std::strerror(errno));
     std::FILE* out = file.get();
     std::fputs("time[s]", out);
@@ -105,7 +105,7 @@ void EstimatesCsvSink::consume(const std::vector<ChainResult>& inputs, const Run
       std::fputc('\n', out);
     }
     if (std::ferror(out) || std::fflush(out) != 0)
-      throw DataError("sink.estimates_csv (node '" + context.node + "'): error while writing " +
+      throw DataError(node_label("sink.estimates_csv", context.node) + ": error while writing " +
                       path.string() + ": " + std::strerror(errno));
   }
 }

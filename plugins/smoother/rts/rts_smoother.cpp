@@ -22,7 +22,7 @@ void RtsSmoother::run(const Model& model, const FilterResult& filtered, const Ru
   if (filtered.epoch_count() != model.epoch_count() ||
       (filtered.epoch_count() >= 0 &&
        filtered.filtered_mean.back().size() != model.state_dimension()))
-    throw DataError("smoother.rts (node '" + context.node + "'): the filter result has " +
+    throw DataError(node_label("smoother.rts", context.node) + ": the filter result has " +
                     std::to_string(filtered.epoch_count()) + " epochs, the model " +
                     std::to_string(model.epoch_count()) + " epochs of dimension " +
                     std::to_string(model.state_dimension()) +
@@ -30,7 +30,7 @@ void RtsSmoother::run(const Model& model, const FilterResult& filtered, const Ru
   try {
     backward_pass_.run(filtered, result);
   } catch (const NumericalError& error) {
-    throw NumericalError("smoother.rts (node '" + context.node + "'): " + error.what());
+    throw NumericalError(node_label("smoother.rts", context.node) + ": " + error.what());
   }
 }
 

@@ -6,9 +6,7 @@ namespace estgraph::plugins {
 
 namespace {
 
-std::string prefix(const std::string& node) {
-  return node.empty() ? std::string("smoother.urts") : "smoother.urts (node '" + node + "')";
-}
+std::string prefix(const std::string& node) { return node_label("smoother.urts", node); }
 
 }  // namespace
 

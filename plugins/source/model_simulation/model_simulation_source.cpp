@@ -36,7 +36,7 @@ ModelSimulationSource::ModelSimulationSource(const Parameters& params)
 
 void ModelSimulationSource::set_input_model(std::shared_ptr<const Model> model) {
   if (!model)
-    throw ConfigError("source.model_simulation (node '" + node_ + "'): the input model is null");
+    throw ConfigError(node_label("source.model_simulation", node_) + ": the input model is null");
   if (model->generative() == nullptr)
     throw CapabilityError("source.model_simulation (node '" + node_ +
                           "'): the model on its input edge cannot simulate (it does not provide "

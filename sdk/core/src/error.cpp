@@ -15,4 +15,9 @@ CapabilityError::~CapabilityError() = default;
 PluginError::PluginError(const std::string& message) : Error(message) {}
 PluginError::~PluginError() = default;
 
+
+std::string node_label(const std::string& plugin, const std::string& node) {
+  return node.empty() ? plugin : plugin + " (node '" + node + "')";
+}
+
 }  // namespace estgraph

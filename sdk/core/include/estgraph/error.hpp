@@ -56,4 +56,9 @@ class PluginError : public Error {
   ~PluginError() override;
 };
 
+/// How a plugin names itself at the start of its messages: "<plugin> (node '<node>')", or
+/// just "<plugin>" when it runs outside a graph (empty node name), e.g.
+/// node_label("filter.ukf", "filter") == "filter.ukf (node 'filter')".
+std::string node_label(const std::string& plugin, const std::string& node);
+
 }  // namespace estgraph
