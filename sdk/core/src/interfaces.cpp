@@ -60,6 +60,8 @@ const LinearDynamics* Model::linear_dynamics() const { return nullptr; }
 const LinearMeasurement* Model::linear_measurement() const { return nullptr; }
 const Jacobians* Model::jacobians() const { return nullptr; }
 const GenerativeModel* Model::generative() const { return nullptr; }
+Relinearization* Model::relinearization() { return nullptr; }
+Relinearization::~Relinearization() = default;
 std::optional<Eigen::MatrixXd> Model::true_states() const {
   const DataSet& d = data();
   if (d.true_states && d.true_states->rows() == state_dimension() &&
@@ -79,6 +81,7 @@ void FilterResult::resize_for(const Model& model) {
   cross_covariance.resize(count);
   innovation.resize(count);
   innovation_covariance.resize(count);
+  measurement_cross_covariance.resize(record_measurement_cross_covariance ? count : 0);
   for (size_t t = 0; t < count; ++t) {
     const int m = t == 0 ? 0 : model.measurement_dimension(static_cast<int>(t));
     filtered_mean[t].resize(n);
@@ -88,6 +91,7 @@ void FilterResult::resize_for(const Model& model) {
     cross_covariance[t].resize(n, n);
     innovation[t].resize(m);
     innovation_covariance[t].resize(m, m);
+    if (record_measurement_cross_covariance) measurement_cross_covariance[t].resize(n, m);
   }
   log_likelihood = 0.0;
 }

@@ -25,6 +25,15 @@ struct FilterResult {
   std::vector<Eigen::MatrixXd> cross_covariance;
   std::vector<Eigen::VectorXd> innovation;            ///< y_t − ŷ_{t|t-1}, m_t
   std::vector<Eigen::MatrixXd> innovation_covariance; ///< S_t, m_t x m_t
+  /// Set by the caller before run() to ask for measurement_cross_covariance (learners'
+  /// sensitivity recursion, estimation/innovation_sensitivity.hpp). Off: nothing is recorded
+  /// and nothing costs.
+  bool record_measurement_cross_covariance = false;
+  /// P_xy,t = Cov(x_t, y_t | y_{1:t-1}), n x m_t, t = 0..T (entry 0 and epochs without
+  /// measurements: n x 0); empty unless record_measurement_cross_covariance. The gain is
+  /// K_t = P_xy,t S_t⁻¹ and the (statistical) linearisation of h_t is H_t = P_xy,tᵀ P_{t|t-1}⁻¹
+  /// (exactly P_{t|t-1} H_tᵀ for the Kalman filter and the EKF).
+  std::vector<Eigen::MatrixXd> measurement_cross_covariance;
   /// log p(y_{1:T} | Θ) = Σ_t log N(innovation_t; 0, S_t) (prediction-error decomposition).
   double log_likelihood = 0.0;
 

@@ -59,6 +59,22 @@ class Jacobians {
                                     Eigen::Ref<Eigen::MatrixXd> H) const = 0;
 };
 
+/// A model whose linearisation point depends on Θ and can be moved to the current estimate
+/// (closed-loop learning; ../docs/learners.md "Linearisation point"). For model.tight_ins_gps the
+/// nominal INS is re-mechanised with Θ_ref removed from the IMU and A_t, C_t, u_t = C_t Θ_ref,
+/// Q_t and h_t are recomputed; the state becomes the error of the corrected INS. Θ keeps its
+/// meaning (the full parameter, not a correction) and its value: set_parameters() is not
+/// called, so after relinearize(Θ̂) the offset u_t − C_t Θ̂ is zero.
+class Relinearization {
+ public:
+  virtual ~Relinearization();
+  /// Θ_ref of the current linearisation, size p (0 = the raw open-loop linearisation).
+  virtual Eigen::VectorXd linearization_point() const = 0;
+  /// Moves the linearisation point to Θ_ref (size p) and recomputes everything that depends
+  /// on it. Throws ConfigError on a size mismatch, DataError/NumericalError as bind() does.
+  virtual void relinearize(const Eigen::VectorXd& theta_reference) = 0;
+};
+
 class Random;
 
 /// A model that can draw data from itself — x_0 ~ N(m_0, P_0), x_t = f_t(x_{t-1}; Θ) + w_t,
@@ -131,6 +147,8 @@ class Model : public Plugin {
   virtual const LinearMeasurement* linear_measurement() const;  ///< nullptr unless linear
   virtual const Jacobians* jacobians() const;                   ///< nullptr unless analytic
   virtual const GenerativeModel* generative() const;            ///< nullptr unless it simulates
+  /// nullptr unless the linearisation point can be moved (non-const: it changes the model).
+  virtual Relinearization* relinearization();
 
   /// True states n x (T+1) if known (for NEES and error metrics). Default: the data set's
   /// true_states when their row count equals state_dimension().
