@@ -1,0 +1,3 @@
+#include "expectation_maximization_learner.hpp"
+
+ESTGRAPH_PLUGIN(estgraph::plugins::ExpectationMaximizationLearner)
