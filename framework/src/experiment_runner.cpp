@@ -292,7 +292,13 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics) {
           std::shared_ptr<Smoother> smoother;
           if (s >= 0) smoother = g_.nodes[static_cast<std::size_t>(s)].library->create_as<Smoother>(params(s));
           std::shared_ptr<Learner> learner = node.library->create_as<Learner>(params(i));
-          learner->run(*o.learner_model, *filter, smoother.get(), context, o.learner);
+          try {
+            learner->run(*o.learner_model, *filter, smoother.get(), context, o.learner);
+          } catch (const CapabilityError& e) {
+            // The learner names itself; only the host knows which model node it was given.
+            throw CapabilityError(std::string(e.what()) + " (model: node '" + model_node.name + "', " +
+                                  model_node.library->name() + ")");
+          }
           // Results at Θ̂ for the learner's sinks (ChainResult).
           filter->run(*o.learner_model, context_for(f), o.learner_filter);
           check_filter_result(*o.learner_model, o.learner_filter);

@@ -169,10 +169,11 @@ void complete_learner_result(Model& model, Filter& filter, const RunContext& con
              << value << ")";
       }
     }
-    if (count > 0)
-      context.warning(me + ": weakly observable: bound sigma above " +
-                      format_parameters(Eigen::VectorXd::Constant(1, controls.observability_warning_fraction)) +
-                      " x |theta| for " + weak.str());
+    if (count > 0) {
+      std::ostringstream fraction;
+      fraction << controls.observability_warning_fraction;
+      context.warning(me + ": weakly observable: bound sigma above " + fraction.str() + " x |theta| for " + weak.str());
+    }
   }
 }
 

@@ -64,6 +64,7 @@ LearnerRecorder::LearnerRecorder(const Model& model, const Eigen::VectorXd& thet
   result_.parameter_names = model.parameter_names();
   result_.parameters = theta0;
   result_.parameter_history = theta0.transpose();
+  e_steps_at_.assign(1, 0);
 }
 
 void LearnerRecorder::iteration(const Eigen::VectorXd& theta) {
@@ -73,6 +74,7 @@ void LearnerRecorder::iteration(const Eigen::VectorXd& theta) {
   if (h.rows() <= rows) h.conservativeResize(std::max<Eigen::Index>(2 * h.rows(), rows + 1), Eigen::NoChange);
   h.row(rows) = theta.transpose();
   ++result_.iterations;
+  e_steps_at_.push_back(result_.e_steps);
 }
 
 void LearnerRecorder::progress(const RunContext& context, int total, const std::string& extra) const {
@@ -93,6 +95,9 @@ void LearnerRecorder::finish(const Eigen::VectorXd& theta, bool converged, const
   result_.converged = converged;
   result_.termination = termination;
   result_.wall_time = elapsed();
+  Eigen::MatrixXd table(static_cast<Eigen::Index>(e_steps_at_.size()), 2);
+  for (std::size_t k = 0; k < e_steps_at_.size(); ++k) table.row(static_cast<Eigen::Index>(k)) << static_cast<double>(k), e_steps_at_[k];
+  result_.tables["iterations"] = Table({"iteration", "e_steps"}, std::move(table));
 }
 
 double LearnerRecorder::elapsed() const {

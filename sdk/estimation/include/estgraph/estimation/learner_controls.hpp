@@ -62,13 +62,15 @@ class LearnerRecorder {
   void e_step() { ++result_.e_steps; }
   /// Progress line "iteration k/N  logL …  theta [ … ]".
   void progress(const RunContext& context, int total, const std::string& extra = {}) const;
-  /// Sets parameters, converged, termination and the wall time.
+  /// Sets parameters, converged, termination and the wall time, and writes the table
+  /// "iterations" (columns iteration, e_steps: the E-steps run when Θ^k was reached).
   void finish(const Eigen::VectorXd& theta, bool converged, const std::string& termination);
   double elapsed() const;
 
  private:
   LearnerResult& result_;
   std::chrono::steady_clock::time_point start_;
+  std::vector<int> e_steps_at_;  ///< per history row
 };
 
 /// max_i |b_i − a_i| / |a_i| (|a_i| below 1e-300 counts as 1e-300).
