@@ -16,3 +16,14 @@ add_executable(test_learners_linear test_learners_linear.cpp ${LEARNER_TEST_SOUR
 target_link_libraries(test_learners_linear PRIVATE linear_gaussian_test_support GTest::gtest_main)
 target_include_directories(test_learners_linear PRIVATE ${PROJECT_SOURCE_DIR}/tests/linear_gaussian)
 gtest_discover_tests(test_learners_linear)
+
+# Through the host: the learner configs and their bad inputs.
+add_executable(test_learners_host test_learners_host.cpp)
+target_link_libraries(test_learners_host PRIVATE estgraph_framework GTest::gtest_main)
+target_compile_definitions(test_learners_host PRIVATE
+  ESTGRAPH_CONFIG_DIR="${ESTGRAPH_CONFIG_DIR}"
+  ESTGRAPH_BUILD_PLUGIN_DIR="${ESTGRAPH_BUILD_PLUGIN_DIR}")
+add_dependencies(test_learners_host learner_em learner_scoring learner_augmented_state sink_calibration_table
+  sink_summary_metrics model_linear_gaussian model_nonstationary_growth source_model_simulation filter_kalman
+  smoother_rts filter_ukf smoother_urts)
+gtest_discover_tests(test_learners_host PROPERTIES TIMEOUT 300)
