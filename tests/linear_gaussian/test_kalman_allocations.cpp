@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdlib>
 
+#include "estgraph/estimation/innovation_sensitivity.hpp"
 #include "linear_gaussian_fixture.hpp"
 
 extern "C" void* __libc_malloc(size_t size);
@@ -77,4 +78,40 @@ TEST(KalmanAllocations, SecondPassWithVariableMeasurementSizesAllocatesNothingPe
                                       Value::list({Value::integer(0), Value::integer(1),
                                                    Value::integer(2)})})}});
   EXPECT_EQ(allocations_of_second_pass(*model), 1);
+}
+
+TEST(KalmanAllocations, SecondPassRecordingCrossCovarianceAndSensitivityAllocateNothing) {
+  // An EM / scoring loop: filter.kalman with P_xy recorded, then the sensitivity recursion.
+  // The filter pass allocates what it allocates without recording (the copy of Θ); the
+  // recursion allocates nothing once it has run on these sizes.
+  using estgraph::Value;
+  auto model = fixture::simulate_and_bind(
+      300, 24,
+      {{"observed_rows", Value::list({Value::list({Value::integer(0)}), Value::list({}),
+                                      Value::list({Value::integer(2), Value::integer(1)}),
+                                      Value::list({Value::integer(0), Value::integer(1),
+                                                   Value::integer(2)})})}});
+  estgraph::NullReporter reporter;
+  estgraph::RunContext context;
+  context.reporter = &reporter;
+  context.node = "kf";
+  estgraph::plugins::KalmanFilter kf(estgraph::Parameters("kf", {}));
+  estgraph::FilterResult filtered;
+  filtered.record_measurement_cross_covariance = true;
+  estgraph::estimation::InnovationSensitivity sensitivity;
+  kf.run(*model, context, filtered);
+  sensitivity.compute(*model, filtered);
+  const Eigen::VectorXd first_score = sensitivity.score();
+  allocations = 0;
+  counting = true;
+  kf.run(*model, context, filtered);
+  counting = false;
+  EXPECT_EQ(allocations.load(), 1);  // Model::parameters(), as without recording
+  allocations = 0;
+  counting = true;
+  sensitivity.compute(*model, filtered);
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(sensitivity.score(), first_score);
+  EXPECT_EQ(filtered.measurement_cross_covariance.size(), filtered.filtered_mean.size());
 }

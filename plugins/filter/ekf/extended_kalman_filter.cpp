@@ -207,6 +207,8 @@ void ExtendedKalmanFilter::run(const Model& model, const RunContext&, FilterResu
     }
     estimation::mirror_lower_triangle(S);
     S += R;
+    if (result.record_measurement_cross_covariance)
+      result.measurement_cross_covariance[t] = PHt;  // P_xy,t = P⁻ Hᵀ, before whitening
 
     Eigen::VectorXd& innovation = result.innovation[t];
     innovation = y - y_predicted;

@@ -8,6 +8,8 @@
 ///               S = H P⁻ Hᵀ + R_t,  K = P⁻ Hᵀ S⁻¹,  x = x⁻ + K ν,  P = P⁻ − K S Kᵀ
 ///               (square-root form: W = L_S⁻¹ H P⁻, P = P⁻ − Wᵀ W, exactly symmetric);
 ///   m_t = 0     prediction only.
+/// With FilterResult::record_measurement_cross_covariance set, P_xy,t = P⁻ Hᵀ (n x m_t) is
+/// stored per epoch (n x 0 without measurements); off, nothing is recorded.
 ///
 /// Jacobians (`jacobians: auto`): the model's analytic ones when it provides the Jacobians
 /// capability; otherwise A_t / H_t when it declares linear dynamics / measurements; otherwise

@@ -104,6 +104,9 @@ void KalmanFilter::run(const Model& model, const RunContext& context, FilterResu
 
     auto HP = HP_.topRows(m);
     HP.noalias() = H * P_predicted;
+    // P_xy,t = P_{t|t-1} H_tᵀ (= (H P)ᵀ, P_{t|t-1} being exactly symmetric), before whitening.
+    if (result.record_measurement_cross_covariance)
+      result.measurement_cross_covariance[t] = HP.transpose();
     Eigen::MatrixXd& S = result.innovation_covariance[t];
     S = R;
     S.noalias() += HP * H.transpose();

@@ -10,7 +10,9 @@
 ///                 x_{t|t} = x_{t|t-1} + Wᵀ z,   P_{t|t} = P_{t|t-1} − Wᵀ W   (exactly symmetric)
 ///                 log p(y_t | y_{1:t-1}) = −½ (m_t log 2π + log|S_t| + ‖z‖²)
 ///
-/// with r_t = y_t − H_t x_{t|t-1}. Epochs with m_t = 0 are prediction only. After the first
+/// with r_t = y_t − H_t x_{t|t-1}. Epochs with m_t = 0 are prediction only. When the caller
+/// sets FilterResult::record_measurement_cross_covariance, P_xy,t = P_{t|t-1} H_tᵀ (n x m_t)
+/// is stored for every epoch (n x 0 without measurements); otherwise nothing is recorded. After the first
 /// pass over a model nothing is allocated: result storage is reused and the workspaces are
 /// members (one Cholesky factorization per measurement size).
 

@@ -239,6 +239,8 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
     auto P_xy = cross_.leftCols(m);
     estimation::unscented_cross_covariance_from_factor(set_, state_lower_, Y,
                                                        difference_.topRows(m), P_xy);
+    if (result.record_measurement_cross_covariance)
+      result.measurement_cross_covariance[t] = P_xy;
 
     Eigen::VectorXd& innovation = result.innovation[t];
     innovation = y - y_predicted;

@@ -11,6 +11,8 @@
 ///                the measurement transform), through h_t (eqs. (12)–(14)), then
 ///                K = P_XY S⁻¹, x = x⁻ + K ν (15), P = P⁻ − K S Kᵀ (16).
 ///   m_t = 0      prediction only (filtered = predicted).
+/// With FilterResult::record_measurement_cross_covariance set, the P_XY of eq. (15) (n x m_t)
+/// is stored per epoch (n x 0 without measurements); off, nothing is recorded.
 ///
 /// Eq. (16) is evaluated in square-root form: with S = L_S L_Sᵀ and W = L_S⁻¹ P_XYᵀ,
 /// K ν = Wᵀ (L_S⁻¹ ν) and K S Kᵀ = Wᵀ W, an exactly symmetric rank-m downdate. The same
