@@ -27,6 +27,20 @@ add_executable(test_kalman_allocations test_kalman_allocations.cpp)
 target_link_libraries(test_kalman_allocations PRIVATE linear_gaussian_test_support GTest::gtest_main)
 gtest_discover_tests(test_kalman_allocations)
 
+# estimation::InnovationSensitivity (score, information, one scoring step) against finite
+# differences of the Kalman log-likelihood and the stacked Gaussian; EKF and UKF agreement.
+add_executable(test_innovation_sensitivity test_innovation_sensitivity.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/filter/ekf/extended_kalman_filter.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/filter/ukf/unscented_kalman_filter.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/filter/ukf/covariance_repair.cpp)
+target_link_libraries(test_innovation_sensitivity PRIVATE linear_gaussian_test_support GTest::gtest_main)
+gtest_discover_tests(test_innovation_sensitivity)
+
+# estimation::ParameterInformation (CRLB, Jacobi scaling, unobservable directions, step).
+add_executable(test_parameter_information test_parameter_information.cpp)
+target_link_libraries(test_parameter_information PRIVATE estgraph_estimation GTest::gtest_main)
+gtest_discover_tests(test_parameter_information)
+
 add_executable(test_linear_gaussian_sinks test_sinks.cpp)
 target_link_libraries(test_linear_gaussian_sinks PRIVATE linear_gaussian_test_support GTest::gtest_main)
 gtest_discover_tests(test_linear_gaussian_sinks)

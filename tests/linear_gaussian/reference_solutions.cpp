@@ -109,7 +109,8 @@ std::vector<Eigen::VectorXd> solve_sparse_cholmod(const LinearGaussianProblem& p
   return mean;
 }
 
-double stacked_log_likelihood(const LinearGaussianProblem& p) {
+void stacked_measurement_moments(const LinearGaussianProblem& p, Eigen::VectorXd& Y,
+                                 Eigen::VectorXd& mu_Y, Eigen::MatrixXd& Sigma_Y) {
   const int n = p.n(), T = p.T();
   // Prior moments of the states: μ_t = A μ_{t−1} + b, Σ_{t,t} = A Σ_{t−1,t−1} Aᵀ + Q,
   // Σ_{t,s} = A^{t−s} Σ_{s,s} for t > s.
@@ -124,8 +125,9 @@ double stacked_log_likelihood(const LinearGaussianProblem& p) {
   std::vector<int> offset(T + 2, 0);
   for (int t = 1; t <= T; ++t) offset[t + 1] = offset[t] + static_cast<int>(p.y[t - 1].size());
   const int M = offset[T + 1];
-  Eigen::VectorXd Y(M), mu_Y(M);
-  Eigen::MatrixXd Sigma_Y = Eigen::MatrixXd::Zero(M, M);
+  Y.resize(M);
+  mu_Y.resize(M);
+  Sigma_Y = Eigen::MatrixXd::Zero(M, M);
   for (int t = 1; t <= T; ++t) {
     const int mt = static_cast<int>(p.y[t - 1].size());
     if (mt == 0) continue;
@@ -146,12 +148,19 @@ double stacked_log_likelihood(const LinearGaussianProblem& p) {
     }
     Sigma_Y.block(offset[t], offset[t], mt, mt) += p.R[t - 1];
   }
+}
+
+double stacked_log_likelihood(const LinearGaussianProblem& p) {
+  Eigen::VectorXd Y, mu_Y;
+  Eigen::MatrixXd Sigma_Y;
+  stacked_measurement_moments(p, Y, mu_Y, Sigma_Y);
+  const Eigen::Index M = Y.size();
   Eigen::LLT<Eigen::MatrixXd> llt(Sigma_Y);
   if (llt.info() != Eigen::Success) throw std::runtime_error("Sigma_Y is not positive definite");
   const Eigen::VectorXd r = Y - mu_Y;
   const Eigen::VectorXd z = llt.matrixL().solve(r);
   const double log_det = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
-  return -0.5 * (M * std::log(2.0 * M_PI) + log_det + z.squaredNorm());
+  return -0.5 * (static_cast<double>(M) * std::log(2.0 * M_PI) + log_det + z.squaredNorm());
 }
 
 }  // namespace reference

@@ -48,6 +48,12 @@ DenseSmoothing solve_dense(const LinearGaussianProblem& problem);
 /// Sparse solve of Λ X = η with CHOLMOD (supernodal Cholesky); means only.
 std::vector<Eigen::VectorXd> solve_sparse_cholmod(const LinearGaussianProblem& problem);
 
+/// The stacked measurement vector Y = [y_1; …; y_T] (epochs with m_t = 0 contribute nothing)
+/// and its prior moments μ_Y = E[Y], Σ_Y = Cov(Y), dense, built from the prior moments of
+/// the states (no Kalman recursion). μ_Y is affine in b = u − C Θ; Σ_Y does not depend on b.
+void stacked_measurement_moments(const LinearGaussianProblem& problem, Eigen::VectorXd& Y,
+                                 Eigen::VectorXd& mu_Y, Eigen::MatrixXd& Sigma_Y);
+
 /// log N(Y; μ_Y, Σ_Y) of the stacked measurements, dense.
 double stacked_log_likelihood(const LinearGaussianProblem& problem);
 
