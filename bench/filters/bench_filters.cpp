@@ -6,6 +6,16 @@
 //           linear (exact prediction in filter.ukf and smoother.urts).
 // Counter `us_per_epoch` = wall time of one pass / T in µs. Report medians:
 //   bench_filters --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
+//
+// Scoring (Fisher scoring / CRLB, estimation/innovation_sensitivity.hpp), on the range
+// network with n = 11, m = 8, p = 6 IMU-bias-like offsets and linear dynamics declared, over
+// T = 510 epochs (the length of takeoff-510):
+//   ScoringFilterPass/filter:0|1/record:0|1   filter.ukf (0) or filter.ekf (1), P_xy recorded
+//                                             or not;
+//   ScoringSensitivity/filter:0|1             the sensitivity recursion alone on that result.
+// The cost of one scoring E-step is filter pass (record 1) + sensitivity; compare medians:
+//   bench_filters --benchmark_filter=Scoring --benchmark_repetitions=9 \
+//       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -15,6 +25,7 @@
 #include "../../plugins/model/range_bearing/range_bearing_model.hpp"
 #include "../../plugins/smoother/rts/rts_smoother.hpp"
 #include "../../plugins/smoother/urts/unscented_rts_smoother.hpp"
+#include "estgraph/estimation/innovation_sensitivity.hpp"
 #include "estgraph/random.hpp"
 #include "estgraph/run_context.hpp"
 #include "range_network_model.hpp"
@@ -166,6 +177,66 @@ void arguments(benchmark::internal::Benchmark* b) {
   b->Args({20, 8, 1});
   b->Unit(benchmark::kMillisecond);
 }
+
+// --- scoring: filter pass with / without P_xy, sensitivity recursion -----------------------
+constexpr int kScoringEpochs = 510;
+
+struct ScoringSetup {
+  bench::RangeNetworkModel model{11, 8, true, 6};
+  estgraph::NullReporter reporter;
+  estgraph::RunContext context;
+  std::unique_ptr<estgraph::Filter> filter;
+  estgraph::FilterResult filtered;
+  estgraph::estimation::InnovationSensitivity sensitivity;
+
+  ScoringSetup(bool ekf, bool record) {
+    model.simulate_and_bind(kScoringEpochs, 17);
+    context.reporter = &reporter;
+    context.node = "bench";
+    if (ekf)
+      filter = std::make_unique<estgraph::plugins::ExtendedKalmanFilter>(
+          with_defaults(estgraph::plugins::ExtendedKalmanFilter::manifest(), {}));
+    else
+      filter = std::make_unique<estgraph::plugins::UnscentedKalmanFilter>(
+          with_defaults(estgraph::plugins::UnscentedKalmanFilter::manifest(), {}));
+    filtered.record_measurement_cross_covariance = record;
+    filter->run(model, context, filtered);  // first pass sizes all storage
+    if (record) sensitivity.compute(model, filtered);
+  }
+};
+
+void scoring_report(benchmark::State& state) {
+  state.counters["us_per_epoch"] = benchmark::Counter(
+      static_cast<double>(kScoringEpochs) * 1e-6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void ScoringFilterPass(benchmark::State& state) {
+  ScoringSetup s(state.range(0) != 0, state.range(1) != 0);
+  for (auto _ : state) {
+    s.filter->run(s.model, s.context, s.filtered);
+    benchmark::DoNotOptimize(s.filtered.log_likelihood);
+  }
+  scoring_report(state);
+}
+
+void ScoringSensitivity(benchmark::State& state) {
+  ScoringSetup s(state.range(0) != 0, true);
+  for (auto _ : state) {
+    s.sensitivity.compute(s.model, s.filtered);
+    benchmark::DoNotOptimize(s.sensitivity.information().data());
+  }
+  scoring_report(state);
+}
+
+BENCHMARK(ScoringFilterPass)
+    ->ArgNames({"filter", "record"})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(ScoringSensitivity)->ArgNames({"filter"})->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(UKF)->Apply(arguments);
 BENCHMARK(UKF_URTS)->Apply(arguments);

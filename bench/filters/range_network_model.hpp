@@ -7,6 +7,9 @@
 // n = 8 + extra (11: 3 extra, 20: 12 extra). `declare_linear` decides whether the model
 // offers its LinearDynamics to the filters (the exact-prediction path) or hides it (every
 // prediction goes through sigma points and the batched propagate()).
+// `parameters` = p (0 by default; 3 or 6): constant offsets Θ entering as x_t = A x − C Θ + w,
+// IMU-bias-like: Θ_0..2 an acceleration offset (C: ½Δt² on p, Δt on v), Θ_3..5 a velocity
+// offset on p (C: Δt on p); true Θ = (0.05, 0.05, 0.05, 0.5, 0.5, 0.5), the model starts there.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
@@ -22,8 +25,8 @@ class RangeNetworkModel final : public estgraph::Model,
                                 public estgraph::LinearDynamics,
                                 public estgraph::Jacobians {
  public:
-  RangeNetworkModel(int n, int measurements, bool declare_linear)
-      : n_(n), m_(measurements), declare_linear_(declare_linear) {
+  RangeNetworkModel(int n, int measurements, bool declare_linear, int parameters = 0)
+      : n_(n), m_(measurements), p_(parameters), declare_linear_(declare_linear) {
     const double dt = 1.0;
     A_ = Eigen::MatrixXd::Identity(n, n);
     for (int k = 0; k < 3; ++k) {
@@ -42,7 +45,18 @@ class RangeNetworkModel final : public estgraph::Model,
     Q_(6, 7) = Q_(7, 6) = q_clock * dt * dt / 2;
     Q_(7, 7) = q_clock * dt;
     for (int k = 8; k < n; ++k) Q_(k, k) = 1e-6 * dt;
-    C_.resize(n, 0);
+    C_ = Eigen::MatrixXd::Zero(n, p_);
+    theta_ = Eigen::VectorXd::Zero(p_);
+    for (int k = 0; k < 3 && k < p_; ++k) {
+      C_(k, k) = 0.5 * dt * dt;
+      C_(3 + k, k) = dt;
+      theta_(k) = 0.05;
+    }
+    for (int k = 3; k < 6 && k < p_; ++k) {
+      C_(k - 3, k) = dt;
+      theta_(k) = 0.5;
+    }
+    offset_ = C_ * theta_;
     u_ = Eigen::VectorXd::Zero(n);
     x0_ = Eigen::VectorXd::Zero(n);
     x0_.head(3) << 100.0, -50.0, 20.0;
@@ -79,7 +93,7 @@ class RangeNetworkModel final : public estgraph::Model,
     Eigen::VectorXd v(m_);
     for (int t = 1; t <= T; ++t) {
       random.normal(z);
-      truth.col(t) = A_ * truth.col(t - 1) + G * z;
+      truth.col(t) = A_ * truth.col(t - 1) - offset_ + G * z;
       auto& epoch = data->epochs[t - 1];
       epoch.time = t;
       epoch.y.resize(m_);
@@ -95,6 +109,12 @@ class RangeNetworkModel final : public estgraph::Model,
   void bind(estgraph::DataSetPtr data) override { data_ = std::move(data); }
   const estgraph::DataSet& data() const override { return *data_; }
   int state_dimension() const override { return n_; }
+  int parameter_dimension() const override { return p_; }
+  Eigen::VectorXd parameters() const override { return theta_; }
+  void set_parameters(const Eigen::VectorXd& theta) override {
+    theta_ = theta;
+    offset_ = C_ * theta_;
+  }
   int epoch_count() const override { return data_->epoch_count(); }
   double epoch_time(int t) const override { return t == 0 ? 0.0 : data_->epochs[t - 1].time; }
   const Eigen::VectorXd& initial_mean() const override { return x0_; }
@@ -102,6 +122,7 @@ class RangeNetworkModel final : public estgraph::Model,
   void propagate(int, const Eigen::Ref<const Eigen::MatrixXd>& x_previous,
                  Eigen::Ref<Eigen::MatrixXd> x_next) const override {
     x_next.noalias() = A_ * x_previous;
+    if (p_ > 0) x_next.colwise() -= offset_;
   }
   const Eigen::MatrixXd& process_noise(int) const override { return Q_; }
   int measurement_dimension(int) const override { return m_; }
@@ -145,10 +166,10 @@ class RangeNetworkModel final : public estgraph::Model,
     }
   }
 
-  int n_, m_;
+  int n_, m_, p_;
   bool declare_linear_;
   Eigen::MatrixXd A_, Q_, C_, P0_, R_, beacons_;
-  Eigen::VectorXd u_, x0_;
+  Eigen::VectorXd u_, x0_, theta_, offset_;
   estgraph::DataSetPtr data_;
 };
 
