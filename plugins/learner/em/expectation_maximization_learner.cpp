@@ -231,6 +231,9 @@ void ExpectationMaximizationLearner::run(Model& model, Filter& filter, Smoother*
   std::ostringstream why;
   why.precision(3);
 
+  // A NumericalError inside an iteration (a filter breaking down at some Θ) ends the learner
+  // with the last complete Θ and the reason, unconverged; the campaign goes on.
+  try {
   if (acceleration_ == Acceleration::None) {
     const int block_count = m_step_ == MStep::FullInverse ? 1 : static_cast<int>(blocks.size());
     int quiet = 0;  // consecutive M-steps below the parameter tolerance (all blocks must be quiet)
@@ -337,6 +340,12 @@ void ExpectationMaximizationLearner::run(Model& model, Filter& filter, Smoother*
       if (k + 1 == max_iterations)
         why << "max_iterations " << max_iterations << " reached (last relative change of theta " << change << ")";
     }
+  }
+  } catch (const NumericalError& e) {
+    theta = result.parameter_history.row(result.iterations).transpose();
+    converged = false;
+    termination = std::string("stopped at iteration ") + std::to_string(result.iterations) + ": " + e.what();
+    context.warning(me + ": " + termination);
   }
   if (termination.empty()) termination = why.str();
 

@@ -136,14 +136,23 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
     double candidate_ll = 0.0;
     bool accepted = false;
     int halvings = 0;
+    std::string failure;
     for (; halvings <= max_step_halvings_; ++halvings, scale *= 0.5) {
       candidate = theta + scale * direction;
-      candidate_ll = filter_pass(candidate);
+      try {
+        candidate_ll = filter_pass(candidate);
+      } catch (const NumericalError& e) {
+        // A step so long that the filter breaks down (e.g. a covariance loses definiteness
+        // far from the data) is treated like a decrease of ℓ: halve it.
+        failure = e.what();
+        continue;
+      }
       if (candidate_ll >= ll - round_off(ll)) {
         accepted = true;
         break;
       }
     }
+    if (!failure.empty()) result.diagnostics["step_filter_failures"] += 1;
     result.diagnostics["step_halvings"] += halvings;
     if (!accepted) {
       // No increase along the scoring direction, even for tiny steps: at a maximum to round-off
@@ -155,6 +164,7 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
       } else {
         why << "log p(Y|theta) did not increase along the scoring direction after " << max_step_halvings_
             << " step halvings (full step " << size << " standard errors)";
+        if (!failure.empty()) why << "; the filter failed on the longer steps: " << failure;
       }
       filter_pass(theta);  // leave the recorded pass at Θ
       break;

@@ -91,7 +91,9 @@ void FilterResult::resize_for(const Model& model) {
     cross_covariance[t].resize(n, n);
     innovation[t].resize(m);
     innovation_covariance[t].resize(m, m);
-    if (record_measurement_cross_covariance) measurement_cross_covariance[t].resize(n, m);
+    // Zeroed, so that a filter ignoring the request hands the sensitivity recursion zeros (an
+    // "untouched parameter" it reports) rather than uninitialised memory.
+    if (record_measurement_cross_covariance) measurement_cross_covariance[t].setZero(n, m);
   }
   log_likelihood = 0.0;
 }
