@@ -13,10 +13,13 @@
 #include "estgraph/error.hpp"
 #include "estgraph/framework/experiment_runner.hpp"
 #include "estgraph/sink.hpp"
+#include "learner_host_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using learner_test::host_options;
+using learner_test::read_csv;
 
 fs::path scratch(const std::string& name) {
   const auto path = fs::temp_directory_path() / ("estgraph_test_learners_" + name);
@@ -24,27 +27,7 @@ fs::path scratch(const std::string& name) {
   return path;
 }
 
-estgraph::framework::RunOptions host_options(const std::string& name, int runs) {
-  estgraph::framework::RunOptions options;
-  options.output_directory = scratch(name);
-  options.runs = runs;
-  options.threads = 2;
-  options.quiet = true;
-  options.plugin_paths = {ESTGRAPH_BUILD_PLUGIN_DIR};
-  return options;
-}
 
-std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::stringstream split(line);
-    for (std::string cell; std::getline(split, cell, ',');) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 TEST(LearnersThroughTheHost, EveryLearnerReachesTheSameEstimateAndTheTableSaysSo) {
   auto options = host_options("linear", 20);

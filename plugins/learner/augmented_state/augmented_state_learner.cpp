@@ -55,10 +55,7 @@ void AugmentedStateLearner::run(Model& model, Filter& filter, Smoother* smoother
     throw ConfigError(me + ": prior_sigma has " + std::to_string(prior_sigma_.size()) +
                       " entries; expected 1 or p = " + std::to_string(p));
   }
-  Relinearization* relinearization = model.relinearization();
-  if (controls_.relinearize_every > 0 && relinearization == nullptr)
-    throw CapabilityError(me + ": relinearize_every needs a model with the Relinearization capability; set "
-                               "relinearize_every: 0");
+  Relinearization* relinearization = controls_.relinearization(model, me);
   const Eigen::MatrixXd prior = sigma.array().square().matrix().asDiagonal();
   estimation::LearnerRecorder recorder(model, theta0, result);
   Eigen::VectorXd theta = theta0;

@@ -202,11 +202,7 @@ void ExpectationMaximizationLearner::run(Model& model, Filter& filter, Smoother*
     throw CapabilityError(me + " needs a model with linear dynamics (LinearDynamics: A_t, C_t, u_t and Q_t for the "
                                "M-step of eq. (7)), and this model does not provide it");
   Eigen::VectorXd theta = controls_.start(model, me);
-  Relinearization* relinearization = model.relinearization();
-  if (controls_.relinearize_every > 0 && relinearization == nullptr)
-    throw CapabilityError(me + ": relinearize_every: " + std::to_string(controls_.relinearize_every) +
-                          " needs a model with the Relinearization capability, and this model does not provide it; "
-                          "set relinearize_every: 0");
+  Relinearization* relinearization = controls_.relinearization(model, me);
   const std::vector<std::string> names = model.parameter_names();
   const std::vector<std::vector<int>> blocks =
       m_step_ == MStep::BlockAlternating ? resolve_blocks(names) : std::vector<std::vector<int>>{};

@@ -53,11 +53,7 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
     throw CapabilityError(me + " needs a model with linear dynamics (LinearDynamics: A_t and C_t for the sensitivity "
                                "recursion dx/dTheta), and this model does not provide it");
   Eigen::VectorXd theta = controls_.start(model, me);
-  Relinearization* relinearization = model.relinearization();
-  if (controls_.relinearize_every > 0 && relinearization == nullptr)
-    throw CapabilityError(me + ": relinearize_every: " + std::to_string(controls_.relinearize_every) +
-                          " needs a model with the Relinearization capability, and this model does not provide it; "
-                          "set relinearize_every: 0");
+  Relinearization* relinearization = controls_.relinearization(model, me);
   const std::vector<std::string> names = model.parameter_names();
   estimation::LearnerRecorder recorder(model, theta, result);
 

@@ -165,14 +165,16 @@ void complete_learner_result(Model& model, Filter& filter, const RunContext& con
       const double sigma = bound.standard_error(i);
       const double value = std::abs(reference(i));
       if (!(sigma <= controls.observability_warning_fraction * value)) {
-        weak << (count++ ? ", " : "") << names[static_cast<std::size_t>(i)] << " (sigma " << sigma << " vs |theta| "
-             << value << ")";
+        // Names only, so that the host folds the same warning of many runs into one line; the
+        // numbers are in the observability table.
+        weak << (count++ ? ", " : "") << names[static_cast<std::size_t>(i)];
       }
     }
     if (count > 0) {
       std::ostringstream fraction;
       fraction << controls.observability_warning_fraction;
-      context.warning(me + ": weakly observable: bound sigma above " + fraction.str() + " x |theta| for " + weak.str());
+      context.warning(me + ": weakly observable (Cramer-Rao sigma above " + fraction.str() + " x |theta|, see the "
+                           "observability table): " + weak.str());
     }
   }
 }

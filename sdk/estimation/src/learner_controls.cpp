@@ -58,6 +58,15 @@ Eigen::VectorXd LearnerControls::start(const Model& model, const std::string& la
   return theta;
 }
 
+Relinearization* LearnerControls::relinearization(Model& model, const std::string& label) const {
+  Relinearization* relinearization = model.relinearization();
+  if (relinearize_every > 0 && relinearization == nullptr)
+    throw CapabilityError(label + ": relinearize_every: " + std::to_string(relinearize_every) +
+                          " needs a model with the Relinearization capability, and this model does not provide it; "
+                          "set relinearize_every: 0");
+  return relinearization;
+}
+
 LearnerRecorder::LearnerRecorder(const Model& model, const Eigen::VectorXd& theta0, LearnerResult& result)
     : result_(result), start_(std::chrono::steady_clock::now()) {
   result_ = LearnerResult();

@@ -43,6 +43,9 @@ struct LearnerControls {
 
   /// The starting Θ: initial_parameters or the model's, with a size check naming the learner.
   Eigen::VectorXd start(const Model& model, const std::string& learner_label) const;
+  /// The model's Relinearization (null when the model has none); CapabilityError naming the
+  /// learner when relinearize_every > 0 and the model cannot relinearise.
+  Relinearization* relinearization(Model& model, const std::string& learner_label) const;
   /// Whether to relinearise before iteration k (k = 0 relinearises only when the model's
   /// linearisation point differs from Θ).
   bool relinearize_before(int iteration) const {
