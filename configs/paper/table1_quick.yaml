@@ -2,10 +2,11 @@ estgraph: 1
 name: table1_quick
 description: >
   The README's main job: a short version of table1.yaml with the fast learners only (Fisher
-  scoring, SQUAREM-accelerated EM and the augmented-state baseline, all relinearised) and
-  the Theta-known oracle on 5 runs of takeoff-510, started at 10x the true biases. Prints
-  nothing but progress; writes table1.md / table1.csv and the figures to results/main.
-  The full table (50 runs, the paper's 1500-iteration column included) is table1.yaml.
+  scoring and the augmented-state baseline, both relinearised) and the Theta-known oracle on
+  5 runs of takeoff-510, started at 10x the true biases. Writes table1.md / table1.csv and
+  the figures. SQUAREM is not among the fast learners on this problem (it needs ~1000
+  E-steps here, docs/learners.md); the full table with every learner, the paper's
+  1500-iteration column included, is table1.yaml.
 
 nodes:
   data:
@@ -18,10 +19,6 @@ nodes:
   ukf:  { plugin: filter.ukf }
   urts: { plugin: smoother.urts }
 
-  squarem:
-    plugin: learner.em
-    params: { m_step: full_inverse, acceleration: squarem, max_iterations: 300, parameter_tolerance: 1.0e-9,
-              relinearize_every: 1 }
   scoring:
     plugin: learner.scoring
     params: { max_iterations: 20, step_tolerance: 1.0e-3, relinearize_every: 1 }
@@ -51,7 +48,6 @@ nodes:
 
 edges:
   - data -> model -> ukf -> urts
-  - urts -> squarem -> table
   - urts -> scoring -> table
   - urts -> augmented -> table
   - data -> oracle_model -> oracle_ukf -> oracle -> table

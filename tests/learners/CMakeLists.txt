@@ -27,3 +27,15 @@ add_dependencies(test_learners_host learner_em learner_scoring learner_augmented
   sink_summary_metrics model_linear_gaussian model_nonstationary_growth source_model_simulation filter_kalman
   smoother_rts filter_ukf smoother_urts)
 gtest_discover_tests(test_learners_host PROPERTIES TIMEOUT 300)
+
+# takeoff-510 through the host (configs/paper): a few runs in the default suite, the 50-run
+# table labelled long.
+add_executable(test_learners_tight test_learners_tight.cpp)
+target_link_libraries(test_learners_tight PRIVATE estgraph_framework GTest::gtest_main)
+target_compile_definitions(test_learners_tight PRIVATE
+  ESTGRAPH_CONFIG_DIR="${ESTGRAPH_CONFIG_DIR}"
+  ESTGRAPH_BUILD_PLUGIN_DIR="${ESTGRAPH_BUILD_PLUGIN_DIR}")
+add_dependencies(test_learners_tight learner_em learner_scoring learner_augmented_state sink_calibration_table
+  source_ins_gnss_simulator model_tight_ins_gps filter_ukf smoother_urts filter_ekf smoother_rts)
+gtest_discover_tests(test_learners_tight TEST_FILTER "TightLearners.*" PROPERTIES TIMEOUT 600)
+gtest_discover_tests(test_learners_tight TEST_FILTER "TightLearnersLong.*" PROPERTIES LABELS long TIMEOUT 3600)

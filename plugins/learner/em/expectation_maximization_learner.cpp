@@ -286,7 +286,8 @@ void ExpectationMaximizationLearner::run(Model& model, Filter& filter, Smoother*
       pass.map(theta2);
       const Eigen::VectorXd r = theta1 - theta;
       const Eigen::VectorXd v = theta2 - 2.0 * theta1 + theta;
-      const double r_norm = r.norm(), v_norm = v.norm();
+      const Eigen::VectorXd& scale = pass.solver.column_scale();
+      const double r_norm = r.cwiseProduct(scale).norm(), v_norm = v.cwiseProduct(scale).norm();
       Eigen::VectorXd accepted, accepted_next;
       double accepted_ll = 0.0;
       if (!(v_norm > 0.0)) {  // already at the fixed point to round-off

@@ -42,6 +42,9 @@ class ParameterMStep {
   /// Block b of prepare(): theta(block) ← argmin with the other entries of theta fixed.
   void block(int b, const SmootherResult& smoothed, Eigen::VectorXd& theta);
 
+  /// D: the column norms of the stacked whitened C (p), the natural scale of Θ's components
+  /// (a unit change of D_i Θ_i weighs alike in every component).
+  const Eigen::VectorXd& column_scale() const { return column_scale_; }
   /// Condition number of M (2-norm), and of D⁻¹ M D⁻¹ (column-scaled).
   double condition_number() const { return condition_; }
   double scaled_condition_number() const { return scaled_condition_; }

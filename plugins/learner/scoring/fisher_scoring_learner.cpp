@@ -32,7 +32,17 @@ PluginManifest FisherScoringLearner::manifest() {
   ParameterSchema& s = m.parameters;
   s.real("step_tolerance", 1e-3, "",
          "Converged when every component of the step is below this many bound standard errors", 0.0)
-      .integer("max_step_halvings", 20, "", "Step halvings before giving up on an iteration", 0, 60);
+      .real("decrement_tolerance", 1e-4, "",
+            "Converged when the step's predicted increase of log p(Y|Theta), g' I^-1 g / 2 (half the Newton "
+            "decrement), falls below this: smaller changes are below the filter's round-off and no step test can "
+            "resolve them",
+            0.0)
+      .integer("max_step_halvings", 20, "", "Step halvings before giving up on an iteration", 0, 60)
+      .real("relinearize_threshold", 0.1, "",
+            "With relinearize_every: skip a due relinearisation while the new Theta is within this many bound "
+            "standard errors of the linearisation point (the linearisation error it would remove is second order "
+            "in that distance)",
+            0.0);
   estimation::LearnerControls defaults;
   defaults.max_iterations = 50;
   defaults.parameter_tolerance = 0.0;
@@ -43,7 +53,9 @@ PluginManifest FisherScoringLearner::manifest() {
 FisherScoringLearner::FisherScoringLearner(const Parameters& params)
     : node_(params.node()), controls_(estimation::LearnerControls::read(params)) {
   step_tolerance_ = params.real("step_tolerance");
+  decrement_tolerance_ = params.real("decrement_tolerance");
   max_step_halvings_ = static_cast<int>(params.integer("max_step_halvings"));
+  relinearize_threshold_ = params.real("relinearize_threshold");
 }
 
 void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const RunContext& context,
@@ -102,11 +114,6 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
       termination = "cancelled at iteration " + std::to_string(k);
       break;
     }
-    if (k > 0 && controls_.relinearize_before(k)) {
-      relinearize(theta);
-      ll = filter_pass(theta);
-      sensitivity_pass();
-    }
     const estimation::ParameterInformation information(sensitivity.information(), names);
     const Eigen::VectorXd direction = information.solve(sensitivity.score());
     if (information.rank_deficient() && warned.empty()) {
@@ -127,6 +134,22 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
       return largest;
     };
 
+    // A full step already below the tolerance: converged without testing it (at the maximum
+    // ℓ changes by round-off only, and step halving would chase it).
+    if (const double size = step_in_sigma(direction); size < step_tolerance_) {
+      why << "step of " << size << " standard errors < " << step_tolerance_;
+      converged = true;
+      break;
+    }
+    if (const double gain = 0.5 * sensitivity.score().dot(direction); gain < decrement_tolerance_) {
+      why << "predicted increase of log p(Y|theta) " << gain << " < " << decrement_tolerance_ << " (step "
+          << step_in_sigma(direction) << " standard errors)";
+      converged = true;
+      break;
+    }
+    bool relinearize_next = controls_.relinearize_before(k + 1);
+    if (relinearize_next && relinearize_threshold_ > 0.0)
+      relinearize_next = step_in_sigma(theta + direction - relinearization->linearization_point()) >= relinearize_threshold_;
     double scale = 1.0;
     Eigen::VectorXd candidate;
     double candidate_ll = 0.0;
@@ -136,6 +159,11 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
     for (; halvings <= max_step_halvings_; ++halvings, scale *= 0.5) {
       candidate = theta + scale * direction;
       try {
+        // Relinearised at the candidate before it is evaluated, so that ℓ is always taken at
+        // its own linearisation point — where the linearised likelihood equals the exact one to
+        // first order — and one filter pass per iteration serves both the step test and the
+        // next iteration's sensitivities.
+        if (relinearize_next) relinearize(candidate);
         candidate_ll = filter_pass(candidate);
       } catch (const NumericalError& e) {
         // A step so long that the filter breaks down (e.g. a covariance loses definiteness
@@ -162,7 +190,9 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
             << " step halvings (full step " << size << " standard errors)";
         if (!failure.empty()) why << "; the filter failed on the longer steps: " << failure;
       }
-      filter_pass(theta);  // leave the recorded pass at Θ
+      if (relinearize_next) relinearize(theta);
+      filter_pass(theta);  // leave the model and the recorded pass at Θ
+      sensitivity_pass();
       break;
     }
     const Eigen::VectorXd step = candidate - theta;
@@ -206,7 +236,8 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
   result.diagnostics["time_relinearize_s"] = relinearize_time;
   recorder.finish(theta, converged, termination);
   result.diagnostics["estimation_time_s"] = recorder.elapsed();
-  estimation::complete_learner_result(model, filter, context, controls_, me, result);
+  // The last pass is at Θ̂ (and, relinearised, linearised there): it is the bound at Θ̂.
+  estimation::complete_learner_result(model, filter, context, controls_, me, result, &sensitivity);
   result.wall_time = recorder.elapsed();
 }
 

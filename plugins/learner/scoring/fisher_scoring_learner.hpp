@@ -16,8 +16,14 @@
 /// direction the data do not determine is left where it is and named in a warning. On a
 /// linear-Gaussian model ℓ is exactly quadratic and one step reaches the maximum.
 ///
+/// With relinearize_every, the model is relinearised at each candidate Θ before it is
+/// evaluated (so ℓ is compared at the candidates' own linearisation points), unless the
+/// candidate is within relinearize_threshold bound σ of the current point.
+///
 /// Converged when every component of the step is below `step_tolerance` bound standard
-/// errors (a scale-free test: |ΔΘ_i| < tol · √(I⁻¹)_ii), or by the shared tolerances.
+/// errors (a scale-free test: |ΔΘ_i| < tol · √(I⁻¹)_ii), when the predicted increase of ℓ,
+/// ½ gᵀ I⁻¹ g, is below `decrement_tolerance` (beyond what a step test resolves), or by the
+/// shared tolerances.
 
 #include <string>
 
@@ -39,7 +45,9 @@ class FisherScoringLearner final : public Learner {
   std::string node_;
   estimation::LearnerControls controls_;
   double step_tolerance_ = 1e-3;
+  double decrement_tolerance_ = 1e-4;
   int max_step_halvings_ = 20;
+  double relinearize_threshold_ = 0.1;
 };
 
 }  // namespace estgraph::plugins

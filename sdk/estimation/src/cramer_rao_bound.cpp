@@ -120,7 +120,7 @@ Table observability_table(const Model& model, const InnovationSensitivity& sensi
 }
 
 void complete_learner_result(Model& model, Filter& filter, const RunContext& context, const LearnerControls& controls,
-                             const std::string& me, LearnerResult& result) {
+                             const std::string& me, LearnerResult& result, const InnovationSensitivity* at_estimate) {
   const bool missing_final = static_cast<int>(result.log_likelihood_history.size()) < result.iterations + 1;
   if (!controls.cramer_rao || model.linear_dynamics() == nullptr) {
     if (controls.cramer_rao)
@@ -134,9 +134,16 @@ void complete_learner_result(Model& model, Filter& filter, const RunContext& con
     return;
   }
   CramerRaoBound evaluation;
-  result.bound = evaluation.evaluate(model, filter, context);
-  if (missing_final) result.log_likelihood_history.push_back(evaluation.filtered().log_likelihood);
-  result.diagnostics["log_likelihood"] = evaluation.filtered().log_likelihood;
+  double log_likelihood = 0.0;
+  if (at_estimate != nullptr) {
+    result.bound = parameter_bound(at_estimate->information(), model.parameter_names(), kRankTolerance);
+    log_likelihood = at_estimate->log_likelihood();
+  } else {
+    result.bound = evaluation.evaluate(model, filter, context);
+    log_likelihood = evaluation.filtered().log_likelihood;
+  }
+  if (missing_final) result.log_likelihood_history.push_back(log_likelihood);
+  result.diagnostics["log_likelihood"] = log_likelihood;
   const std::vector<std::string> names = model.parameter_names();
   const int p = model.parameter_dimension();
   Eigen::VectorXd reference = model.parameters();
@@ -149,7 +156,8 @@ void complete_learner_result(Model& model, Filter& filter, const RunContext& con
   }
   // The observability table from the last evaluation (at the truth when known).
   const std::vector<ObservabilityPhase> phases = observability_phases(model, controls.observability_window);
-  result.tables["observability"] = observability_table(model, evaluation.sensitivity(), phases);
+  result.tables["observability"] =
+      observability_table(model, truth || at_estimate == nullptr ? evaluation.sensitivity() : *at_estimate, phases);
 
   const ParameterBound& bound = truth ? result.bound_at_truth : result.bound;
   if (!bound.unobservable.empty()) {

@@ -67,7 +67,10 @@ Table observability_table(const Model& model, const InnovationSensitivity& sensi
 /// components whose bound σ exceeds controls.observability_warning_fraction of |Θ| and one
 /// naming unobservable directions; log p(Y|Θ̂) is appended to the history when missing.
 /// Leaves the model at Θ̂ and at the learner's last linearisation point.
+/// `at_estimate`: a sensitivity recursion the learner already ran at Θ̂ and the model's
+/// current linearisation (then no pass is repeated for result.bound).
 void complete_learner_result(Model& model, Filter& filter, const RunContext& context, const LearnerControls& controls,
-                             const std::string& learner_label, LearnerResult& result);
+                             const std::string& learner_label, LearnerResult& result,
+                             const InnovationSensitivity* at_estimate = nullptr);
 
 }  // namespace estgraph::estimation
