@@ -3,7 +3,7 @@
 # the main job. Usage: scripts/setup.sh [graph.yaml] (default: the main job below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-MAIN_JOB="${1:-configs/examples/linear_gaussian.yaml}"
+MAIN_JOB="${1:-configs/paper/table1_quick.yaml}"
 bash scripts/install-dependencies.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"

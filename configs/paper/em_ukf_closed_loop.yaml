@@ -1,12 +1,13 @@
 estgraph: 1
 name: em_ukf_closed_loop
 description: >
-  EM-UKF, full-inverse M-step, closed loop: before every E-step the nominal INS is
+  EM-UKF, full-inverse M-step, closed loop: every 50 iterations the nominal INS is
   re-mechanised with the current Theta removed from the IMU (model.tight_ins_gps's
-  Relinearization), so the error state stays small and the linearisation error that biases
-  the open-loop estimate (up to 16 bound-sigma on b_a_z) disappears. Plain EM is still slow
-  (its rate is set by how much of the information about Theta the states carry,
-  docs/learners.md): at most 1500 iterations.
+  Relinearization, ~36 ms each against ~3 ms per E-step), so the error state stays small and
+  the linearisation error that biases the open-loop estimate (15.5 bound-sigma on b_a_z on one
+  run) goes away as EM approaches the truth. Plain EM is still slow (its rate is set by how
+  much of the information about Theta the states carry, docs/learners.md): at most 1500
+  iterations.
 nodes:
   data:
     plugin: source.ins_gnss_simulator
@@ -24,7 +25,7 @@ nodes:
       m_step: full_inverse
       max_iterations: 1500
       parameter_tolerance: 1.0e-9
-      relinearize_every: 1
+      relinearize_every: 50
   oracle_model:
     plugin: model.tight_ins_gps
     params:
@@ -36,7 +37,7 @@ nodes:
     plugin: sink.calibration_table
     params:
       oracle: oracle
-      title: "EM-UKF, full-inverse M-step, relinearised every iteration, takeoff-510"
+      title: "EM-UKF, full-inverse M-step, relinearised every 50 iterations, takeoff-510"
       reference: &paper
         label: "seed paper, Table 1, EM-UKF (their trajectory, 50 runs)"
         mean: [5.0e-2, 5.0e-2, 5.02e-2, 5.006e-5, 5.002e-5, 5.003e-5]

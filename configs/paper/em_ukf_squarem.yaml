@@ -2,8 +2,8 @@ estgraph: 1
 name: em_ukf_squarem
 description: >
   EM-UKF accelerated by SQUAREM (Varadhan & Roland 2008, scheme S3 with step halving towards
-  plain EM when log p(Y|Theta) drops), full-inverse M-step, relinearised at the start of every
-  SQUAREM cycle (3 EM maps), 10x initial biases.
+  plain EM when log p(Y|Theta) drops), full-inverse M-step, relinearised every 10 SQUAREM
+  cycles (a cycle = 3 EM maps + the next cycle's first), 10x initial biases, at most 300 cycles.
 nodes:
   data:
     plugin: source.ins_gnss_simulator
@@ -22,7 +22,7 @@ nodes:
       acceleration: squarem
       max_iterations: 300
       parameter_tolerance: 1.0e-9
-      relinearize_every: 1
+      relinearize_every: 10
   oracle_model:
     plugin: model.tight_ins_gps
     params:
@@ -34,7 +34,7 @@ nodes:
     plugin: sink.calibration_table
     params:
       oracle: oracle
-      title: "EM-UKF + SQUAREM, relinearised, takeoff-510"
+      title: "EM-UKF + SQUAREM, relinearised every 10 cycles, takeoff-510"
       reference: &paper
         label: "seed paper, Table 1, EM-UKF (their trajectory, 50 runs)"
         mean: [5.0e-2, 5.0e-2, 5.02e-2, 5.006e-5, 5.002e-5, 5.003e-5]

@@ -37,11 +37,11 @@ nodes:
     params: { m_step: full_inverse, max_iterations: 1500, parameter_tolerance: 1.0e-9, relinearize_every: 0 }
   em_closed_loop:
     plugin: learner.em
-    params: { m_step: full_inverse, max_iterations: 1500, parameter_tolerance: 1.0e-9, relinearize_every: 1 }
+    params: { m_step: full_inverse, max_iterations: 1500, parameter_tolerance: 1.0e-9, relinearize_every: 50 }
   squarem:
     plugin: learner.em
     params: { m_step: full_inverse, acceleration: squarem, max_iterations: 300, parameter_tolerance: 1.0e-9,
-              relinearize_every: 1 }
+              relinearize_every: 10 }
   scoring:
     plugin: learner.scoring
     params: { max_iterations: 20, step_tolerance: 1.0e-3, relinearize_every: 1 }
