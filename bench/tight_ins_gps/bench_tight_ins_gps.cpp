@@ -1,19 +1,35 @@
 // model.tight_ins_gps on takeoff-510: what one data set costs to bind, and what one filter
 // (+ smoother) pass costs — the EM of the seed paper runs ~1500 such passes per data set.
-//   BM_Bind            mechanize 51 000 IMU samples (RK4) + discretise over 510 GNSS intervals
-//   BM_Mechanize       the StrapdownMechanization part of bind alone
-//   BM_Discretize      the discretisation part alone (F at 51 001 samples, Φ/C/Q products)
+//   BM_Bind            read the data set, mechanize 51 000 IMU samples (RK4), discretise over
+//                      510 GNSS intervals
+//   BM_Relinearize     relinearize(Θ_ref) on the bound model: IMU − Θ_ref, mechanize, discretise,
+//                      INS at the epochs, true − INS (a learner does this every iteration)
+//   BM_Mechanize       the StrapdownMechanization part alone (output vector reused)
+//   BM_Discretize      the discretisation part alone (F at 51 001 samples, Φ/C/Q products;
+//                      InsErrorModelDiscretizer with its workspace reused)
+// Each is repeated 5 times; the "min" line is the least disturbed repetition on a shared machine.
+//   BM_SourceGenerate  one Monte Carlo run's data set: a fresh source.ins_gnss_simulator, generate()
 //   BM_UkfPass         filter.ukf (exact linear prediction, 23 sigma points per update)
 //   BM_UkfUrtsPass     filter.ukf + smoother.urts
 //   BM_EkfPass         filter.ekf with the analytic pseudorange Jacobian
+//   BM_UrtsPass        smoother.urts alone on a stored filter.ukf result (default parameters;
+//                      linear dynamics: the filter's predicted moments, nothing recomputed)
+//   BM_UrtsFromFilterPass  the same with prediction: from_filter
+//   BM_UkfUrtsFromFilterPass  filter.ukf + smoother.urts (prediction: from_filter)
+//   BM_EkfRtsPass      filter.ekf + smoother.rts (the EM-EKF E-step)
 //   BM_Measure23       the batched measurement function on 23 sigma points, one epoch
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <map>
+#include <string>
 
 #include "estgraph/navigation/ins_data_set.hpp"
 #include "estgraph/navigation/ins_error_discretization.hpp"
 #include "estgraph/navigation/strapdown_mechanization.hpp"
 #include "estgraph/random.hpp"
 #include "estgraph/run_context.hpp"
+#include "estgraph/source.hpp"
 #include "takeoff_scenario.hpp"
 #include "tight_ins_gps_model.hpp"
 
@@ -40,6 +56,13 @@ std::unique_ptr<plugins::TightInsGpsModel> bound_model() {
   return model;
 }
 
+// Five repetitions, reported as mean, median, stddev and min (the least disturbed run on a
+// shared machine).
+void Repeat(benchmark::internal::Benchmark* b) {
+  b->Repetitions(5)->ReportAggregatesOnly(true)->ComputeStatistics(
+      "min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
+}
+
 RunContext context() {
   static NullReporter reporter;
   RunContext c;
@@ -56,19 +79,36 @@ void BM_Bind(benchmark::State& state) {
     benchmark::DoNotOptimize(model.transition_matrix(510).data());
   }
 }
-BENCHMARK(BM_Bind)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_Bind)->Unit(benchmark::kMillisecond)->Apply(Repeat);
+
+// One relinearisation, as a learner calls it between iterations: the measured IMU minus Θ_ref,
+// re-mechanised, re-discretised, the INS at the epochs and true − INS (alternating between
+// two points, so that every call does the full work).
+void BM_Relinearize(benchmark::State& state) {
+  auto model = bound_model();
+  const Eigen::VectorXd theta = *data_set()->true_parameters;
+  const Eigen::VectorXd points[2] = {theta, 10.0 * theta};
+  model->relinearize(points[1]);  // sizes the work buffers once
+  int k = 0;
+  for (auto _ : state) {
+    model->relinearize(points[k ^= 1]);
+    benchmark::DoNotOptimize(model->transition_matrix(510).data());
+  }
+}
+BENCHMARK(BM_Relinearize)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
 void BM_Mechanize(benchmark::State& state) {
   const DataSetPtr data = data_set();
   const navigation::ImuSeries imu = navigation::ins_data::read_imu(*data);
   const navigation::NavigationState initial = navigation::ins_data::read_initial_state(*data);
   const navigation::StrapdownMechanization mechanization;
+  std::vector<navigation::NominalSample> nominal;  // reused, as a relinearised model does
   for (auto _ : state) {
-    auto nominal = mechanization.run(imu, initial);
+    mechanization.run(imu, initial, nominal);
     benchmark::DoNotOptimize(nominal.back().state.height);
   }
 }
-BENCHMARK(BM_Mechanize)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_Mechanize)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
 void BM_Discretize(benchmark::State& state) {
   const DataSetPtr data = data_set();
@@ -76,12 +116,36 @@ void BM_Discretize(benchmark::State& state) {
                                                                 navigation::ins_data::read_initial_state(*data));
   std::vector<double> times{data->initial_time};
   for (const MeasurementEpoch& e : data->epochs) times.push_back(e.time);
+  navigation::InsErrorModelDiscretizer discretizer;
+  std::vector<navigation::DiscreteInsErrorModel> models;
   for (auto _ : state) {
-    auto models = navigation::discretize_ins_error_model(nominal, times, {1e-3, 1e-6});
+    discretizer.run(nominal, times, {1e-3, 1e-6}, models);
     benchmark::DoNotOptimize(models.back().transition(0, 0));
   }
 }
-BENCHMARK(BM_Discretize)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_Discretize)->Unit(benchmark::kMillisecond)->Apply(Repeat);
+
+// One Monte Carlo run's data set as the host makes it: a fresh source.ins_gnss_simulator instance
+// (the built plugin), then generate(). The deterministic part of the scenario (trajectory, true
+// IMU, truth table, GNSS geometry) comes from the plugin's process-wide cache after the first
+// run; what remains is the per-run draws (IMU errors, initial INS error, clock, pseudorange
+// noise) and the data set's copies.
+void BM_SourceGenerate(benchmark::State& state) {
+  const std::string file = std::string(ESTGRAPH_CONFIG_DIR) + "/scenarios/takeoff-510.yaml";
+  static NullReporter reporter;
+  RunContext c;
+  c.node = "data";
+  c.reporter = &reporter;
+  c.seed = 1;
+  for (auto _ : state) {
+    auto source = std::dynamic_pointer_cast<Source>(
+        testing::create_built_plugin("source.ins_gnss_simulator", "data", {{"scenario", Value::string(file)}}));
+    const DataSetPtr data = source->generate(c);
+    benchmark::DoNotOptimize(data->epochs.back().y.data());
+    ++c.seed;
+  }
+}
+BENCHMARK(BM_SourceGenerate)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
 void BM_UkfPass(benchmark::State& state) {
   auto model = bound_model();
@@ -95,7 +159,7 @@ void BM_UkfPass(benchmark::State& state) {
   }
   state.counters["epochs"] = model->epoch_count();
 }
-BENCHMARK(BM_UkfPass)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_UkfPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
 void BM_UkfUrtsPass(benchmark::State& state) {
   auto model = bound_model();
@@ -112,7 +176,7 @@ void BM_UkfUrtsPass(benchmark::State& state) {
     benchmark::DoNotOptimize(smoothed.smoothed_mean[0].data());
   }
 }
-BENCHMARK(BM_UkfUrtsPass)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_UkfUrtsPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
 void BM_EkfPass(benchmark::State& state) {
   auto model = bound_model();
@@ -125,7 +189,64 @@ void BM_EkfPass(benchmark::State& state) {
     benchmark::DoNotOptimize(result.log_likelihood);
   }
 }
-BENCHMARK(BM_EkfPass)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_EkfPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
+
+// The smoother alone on a fixed filter.ukf result.
+void UrtsPass(benchmark::State& state, const std::map<std::string, Value>& parameters) {
+  auto model = bound_model();
+  const auto ukf = testing::create_filter("filter.ukf");
+  const auto urts = testing::create_smoother("smoother.urts", parameters);
+  FilterResult filtered;
+  SmootherResult smoothed;
+  const RunContext c = context();
+  ukf->run(*model, c, filtered);
+  urts->run(*model, filtered, c, smoothed);
+  for (auto _ : state) {
+    urts->run(*model, filtered, c, smoothed);
+    benchmark::DoNotOptimize(smoothed.smoothed_mean[0].data());
+  }
+}
+void BM_UrtsPass(benchmark::State& state) { UrtsPass(state, {}); }
+BENCHMARK(BM_UrtsPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
+void BM_UrtsFromFilterPass(benchmark::State& state) {
+  UrtsPass(state, {{"prediction", Value::string("from_filter")}});
+}
+BENCHMARK(BM_UrtsFromFilterPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
+
+void BM_UkfUrtsFromFilterPass(benchmark::State& state) {
+  auto model = bound_model();
+  const auto ukf = testing::create_filter("filter.ukf");
+  const auto urts =
+      testing::create_smoother("smoother.urts", {{"prediction", Value::string("from_filter")}});
+  FilterResult filtered;
+  SmootherResult smoothed;
+  const RunContext c = context();
+  ukf->run(*model, c, filtered);
+  urts->run(*model, filtered, c, smoothed);
+  for (auto _ : state) {
+    ukf->run(*model, c, filtered);
+    urts->run(*model, filtered, c, smoothed);
+    benchmark::DoNotOptimize(smoothed.smoothed_mean[0].data());
+  }
+}
+BENCHMARK(BM_UkfUrtsFromFilterPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
+
+void BM_EkfRtsPass(benchmark::State& state) {
+  auto model = bound_model();
+  const auto ekf = testing::create_filter("filter.ekf");
+  const auto rts = testing::create_smoother("smoother.rts");
+  FilterResult filtered;
+  SmootherResult smoothed;
+  const RunContext c = context();
+  ekf->run(*model, c, filtered);
+  rts->run(*model, filtered, c, smoothed);
+  for (auto _ : state) {
+    ekf->run(*model, c, filtered);
+    rts->run(*model, filtered, c, smoothed);
+    benchmark::DoNotOptimize(smoothed.smoothed_mean[0].data());
+  }
+}
+BENCHMARK(BM_EkfRtsPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
 void BM_Measure23(benchmark::State& state) {
   auto model = bound_model();
@@ -141,7 +262,7 @@ void BM_Measure23(benchmark::State& state) {
   }
   state.counters["satellites"] = m;
 }
-BENCHMARK(BM_Measure23)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_Measure23)->Unit(benchmark::kMicrosecond)->Apply(Repeat);
 
 }  // namespace
 

@@ -215,17 +215,55 @@ TightInsGpsModel::TightInsGpsModel(const Parameters& params) : node_(params.node
 }
 
 void TightInsGpsModel::bind(DataSetPtr data) {
+  // Unbound until everything below succeeded (a failed bind leaves no half-bound model).
+  data_.reset();
+  epoch_count_ = 0;
   if (!data) throw DataError("node '" + node_ + "' (model.tight_ins_gps): bind() got no data set");
-  const DataSet& d = *data;
-  const std::string what = "node '" + node_ + "' (model.tight_ins_gps), data set '" + d.name + "'";
+  read(*data);
+  mechanise(nominal_bias_);
+  discretise(nominal_bias_);
+  truth();
+  linearization_point_ = nominal_bias_;
+  data_ = std::move(data);
+  epoch_count_ = static_cast<int>(times_.size()) - 1;
+  update_offsets();
+}
+
+Eigen::VectorXd TightInsGpsModel::linearization_point() const { return linearization_point_; }
+
+void TightInsGpsModel::relinearize(const Eigen::VectorXd& theta_reference) {
+  auto prefix = [this] { return "node '" + node_ + "' (model.tight_ins_gps): relinearize: "; };
+  if (!data_) throw DataError(prefix() + "the model is not bound to a data set (call bind() first)");
+  if (theta_reference.size() != kParameterDimension) {
+    throw ConfigError(prefix() + "Theta_ref must have 6 entries [b_a x, y, z (m/s^2), b_g x, y, z (rad/s)], got " +
+                      std::to_string(theta_reference.size()));
+  }
+  if (!theta_reference.allFinite()) {
+    std::ostringstream message;
+    message << prefix() << "Theta_ref has a non-finite entry: [" << theta_reference.transpose() << "]";
+    throw NumericalError(message.str());
+  }
+  // mechanise() and the discretiser write only work buffers; the per-epoch matrices change
+  // once both have succeeded, so a failure (e.g. NumericalError from an INS driven off the
+  // Earth by an absurd Theta_ref) leaves the previous linearisation in place.
+  mechanise(theta_reference);
+  discretise(theta_reference);
+  truth();
+  linearization_point_ = theta_reference;
+  update_offsets();
+}
+
+// --- read: everything that does not depend on Θ_ref, once per bind() -------------------------
+void TightInsGpsModel::read(const DataSet& d) {
+  what_ = "node '" + node_ + "' (model.tight_ins_gps), data set '" + d.name + "'";
+  const std::string& what = what_;
   const int T = d.epoch_count();
   if (T < 1) throw DataError(what + ": the data set has no measurement epochs");
 
-  // --- noise levels --------------------------------------------------------------------
-  nav::ImuWhiteNoise imu_noise;
-  imu_noise.accelerometer_sigma =
+  // Noise levels.
+  imu_noise_.accelerometer_sigma =
       resolve(accelerometer_noise_, d, "imu.accelerometer_noise", node_, "accelerometer_noise", std::nullopt);
-  imu_noise.gyro_sigma = resolve(gyro_noise_, d, "imu.gyro_noise", node_, "gyro_noise", std::nullopt);
+  imu_noise_.gyro_sigma = resolve(gyro_noise_, d, "imu.gyro_noise", node_, "gyro_noise", std::nullopt);
   const double clock_bias_psd =
       resolve(clock_bias_psd_, d, "gnss.clock.bias_psd", node_, "clock_bias_psd", kDefaultClockBiasPsd);
   const double clock_drift_psd =
@@ -238,64 +276,42 @@ void TightInsGpsModel::bind(DataSetPtr data) {
                       : pseudorange_sigma_.value_or(1.0);
   if (!(pseudorange_sigma > 0.0)) throw DataError(what + ": the pseudorange sigma must be > 0");
 
-  // --- nominal INS: the measured IMU (minus Θ_ref) mechanized once -----------------------
-  nav::ImuSeries imu = nav::ins_data::read_imu(d);
-  const Eigen::Vector3d b_a_ref = nominal_bias_.head<3>();
-  const Eigen::Vector3d b_g_ref = nominal_bias_.tail<3>();
-  if (!nominal_bias_.isZero(0.0)) {
-    for (int k = 0; k < imu.size(); ++k) {
-      const std::size_t i = static_cast<std::size_t>(k);
-      if (imu.kind == nav::ImuInputKind::Rates) {
-        imu.accelerometer[i] -= b_a_ref;
-        imu.gyro[i] -= b_g_ref;
-      } else if (k > 0) {
-        const double dt = imu.time[i] - imu.time[i - 1];
-        imu.accelerometer[i] -= b_a_ref * dt;
-        imu.gyro[i] -= b_g_ref * dt;
-      }
-    }
-  }
-  const nav::NavigationState initial = nav::ins_data::read_initial_state(d);
-  const nav::StrapdownMechanization mechanization;
-  const std::vector<nav::NominalSample> nominal = mechanization.run(imu, initial);
+  // The measured IMU (kept: every relinearisation re-mechanises it) and the initial INS state.
+  measured_imu_ = nav::ins_data::read_imu(d);
+  initial_ins_ = nav::ins_data::read_initial_state(d);
+  corrected_imu_ = measured_imu_;
 
-  std::vector<double> times(static_cast<std::size_t>(T) + 1);
-  times[0] = d.initial_time;
-  for (int t = 1; t <= T; ++t) times[static_cast<std::size_t>(t)] = d.epoch(t).time;
-  const std::vector<nav::DiscreteInsErrorModel> discrete =
-      nav::discretize_ins_error_model(nominal, times, imu_noise);
+  scratch_ = Eigen::VectorXd::Zero(kStateDimension);
 
-  // --- per-epoch matrices --------------------------------------------------------------
+  // Epoch times t_0..t_T.
+  times_.resize(static_cast<std::size_t>(T) + 1);
+  times_[0] = d.initial_time;
+  for (int t = 1; t <= T; ++t) times_[static_cast<std::size_t>(t)] = d.epoch(t).time;
+
+  // Per-epoch storage: the clock blocks of A_t and Q_t (Θ_ref does not enter them), zero INS
+  // blocks and zero INS–clock couplings (discretise() writes the INS blocks), the measurements.
   const int n = kStateDimension;
   epochs_.assign(static_cast<std::size_t>(T) + 1, Epoch());
-  epochs_[0].time = times[0];
+  epochs_[0].time = times_[0];
   ins_at_epochs_.assign(static_cast<std::size_t>(T) + 1, nav::NavigationState());
-  std::size_t cursor = 0;
-  auto nominal_state = [](const nav::NominalSample& s) -> const nav::NavigationState& { return s.state; };
-  ins_at_epochs_[0] = state_at(nominal, nominal_state, times[0], cursor, what);
   for (int t = 1; t <= T; ++t) {
     const std::size_t k = static_cast<std::size_t>(t);
-    const nav::DiscreteInsErrorModel& model = discrete[k - 1];
     Epoch& e = epochs_[k];
-    e.time = times[k];
-    const double dt = times[k] - times[k - 1];
+    e.time = times_[k];
+    const double dt = times_[k] - times_[k - 1];
     e.transition = Eigen::MatrixXd::Zero(n, n);
-    e.transition.topLeftCorner(kInsStates, kInsStates) = model.transition;
     e.transition(kClockBias, kClockBias) = 1.0;
     e.transition(kClockBias, kClockDrift) = dt;
     e.transition(kClockDrift, kClockDrift) = 1.0;
     e.parameter_matrix = Eigen::MatrixXd::Zero(n, kParameterDimension);
-    e.parameter_matrix.topRows(kInsStates) = model.bias_input;
-    e.known_input = e.parameter_matrix * nominal_bias_;
+    e.known_input = Eigen::VectorXd::Zero(n);
+    e.offset = Eigen::VectorXd::Zero(n);
     e.noise = Eigen::MatrixXd::Zero(n, n);
-    e.noise.topLeftCorner(kInsStates, kInsStates) = model.noise_covariance;
     // Two-state clock (the pseudorange simulator's model, pseudorange_simulator.hpp).
     e.noise(kClockBias, kClockBias) = clock_bias_psd * dt + clock_drift_psd * dt * dt * dt / 3.0;
     e.noise(kClockBias, kClockDrift) = clock_drift_psd * dt * dt / 2.0;
     e.noise(kClockDrift, kClockBias) = e.noise(kClockBias, kClockDrift);
     e.noise(kClockDrift, kClockDrift) = clock_drift_psd * dt;
-    e.ins_position = model.ins_position;
-    ins_at_epochs_[k] = state_at(nominal, nominal_state, times[k], cursor, what);
 
     // Measurements: the gnss_measurement_columns layout.
     const MeasurementEpoch& source = d.epoch(t);
@@ -334,9 +350,9 @@ void TightInsGpsModel::bind(DataSetPtr data) {
     e.measurement_noise = Eigen::MatrixXd::Identity(m, m) * (pseudorange_sigma * pseudorange_sigma);
   }
 
-  // --- prior ----------------------------------------------------------------------------
+  // Prior: sigmas in metres turned into radians at the initial INS position.
   const nav::EarthModel& earth = nav::EarthModel::wgs84();
-  const nav::NavigationState& p0 = ins_at_epochs_[0];
+  const nav::NavigationState& p0 = initial_ins_;
   const Eigen::Vector3d position_sigma =
       prior_position_sigma_.value_or(vector3_attribute(d, "initial.error_sigma.position").value_or(Eigen::Vector3d::Constant(10.0)));
   const Eigen::Vector3d velocity_sigma =
@@ -364,8 +380,10 @@ void TightInsGpsModel::bind(DataSetPtr data) {
   initial_mean_(kClockBias) = clock_bias_mean;
   initial_covariance_ = sigma.array().square().matrix().asDiagonal();
 
-  // --- truth ----------------------------------------------------------------------------
+  // Truth tables, interpolated at the epochs once (truth() subtracts the INS of each
+  // linearisation): the true navigation state and receiver clock at t_0..t_T.
   true_states_.reset();
+  true_at_epochs_.clear();
   auto trajectory = d.series.find(nav::ins_data::kTrajectorySeries);
   auto clock = d.series.find(nav::kTrueClockSeries);
   if (trajectory != d.series.end() && clock != d.series.end()) {
@@ -375,21 +393,21 @@ void TightInsGpsModel::bind(DataSetPtr data) {
     const Eigen::Index time_column = clock_table.column_index("t[s]");
     const Eigen::Index bias_column = clock_table.column_index("clock_bias[m]");
     const Eigen::Index drift_column = clock_table.column_index("clock_drift[m/s]");
-    Eigen::MatrixXd states(n, T + 1);
+    Eigen::MatrixXd states = Eigen::MatrixXd::Zero(n, T + 1);
+    true_at_epochs_.resize(static_cast<std::size_t>(T) + 1);
     std::size_t truth_cursor = 0;
     Eigen::Index clock_row = 0;
     auto identity = [](const nav::NavigationState& s) -> const nav::NavigationState& { return s; };
     for (int t = 0; t <= T; ++t) {
       const std::size_t k = static_cast<std::size_t>(t);
-      const nav::NavigationState true_state = state_at(truth, identity, times[k], truth_cursor, what + ", truth");
-      states.col(t).head(kInsStates) = nav::ins_error_state(true_state, ins_at_epochs_[k]);
-      while (clock_row < clock_table.rows() && clock_table.data(clock_row, time_column) < times[k] - kTimeTolerance)
+      true_at_epochs_[k] = state_at(truth, identity, times_[k], truth_cursor, what + ", truth");
+      while (clock_row < clock_table.rows() && clock_table.data(clock_row, time_column) < times_[k] - kTimeTolerance)
         ++clock_row;
       if (clock_row >= clock_table.rows() ||
-          std::abs(clock_table.data(clock_row, time_column) - times[k]) > kTimeTolerance) {
+          std::abs(clock_table.data(clock_row, time_column) - times_[k]) > kTimeTolerance) {
         std::ostringstream message;
         message.precision(12);
-        message << what << ": series truth.clock has no row at epoch " << t << " (t = " << times[k] << " s)";
+        message << what << ": series truth.clock has no row at epoch " << t << " (t = " << times_[k] << " s)";
         throw DataError(message.str());
       }
       states(kClockBias, t) = clock_table.data(clock_row, bias_column);
@@ -397,10 +415,64 @@ void TightInsGpsModel::bind(DataSetPtr data) {
     }
     true_states_ = std::move(states);
   }
+}
 
-  data_ = std::move(data);
-  epoch_count_ = T;
-  update_offsets();
+// --- mechanise: the nominal INS of Θ_ref --------------------------------------------------
+void TightInsGpsModel::mechanise(const Eigen::VectorXd& theta_reference) {
+  // The measured IMU minus Θ_ref (rates: b per sample; increments: b Δt per interval, row 0
+  // stays zero), into a buffer of the same size: no allocation after bind().
+  const Eigen::Vector3d b_a = theta_reference.head<3>();
+  const Eigen::Vector3d b_g = theta_reference.tail<3>();
+  const nav::ImuSeries& measured = measured_imu_;
+  nav::ImuSeries& imu = corrected_imu_;
+  const std::size_t rows = measured.time.size();
+  if (imu.time.size() != rows) imu = measured;
+  if (measured.kind == nav::ImuInputKind::Rates) {
+    for (std::size_t i = 0; i < rows; ++i) {
+      imu.accelerometer[i] = measured.accelerometer[i] - b_a;
+      imu.gyro[i] = measured.gyro[i] - b_g;
+    }
+  } else {
+    imu.accelerometer[0] = measured.accelerometer[0];
+    imu.gyro[0] = measured.gyro[0];
+    for (std::size_t i = 1; i < rows; ++i) {
+      const double dt = measured.time[i] - measured.time[i - 1];
+      imu.accelerometer[i] = measured.accelerometer[i] - b_a * dt;
+      imu.gyro[i] = measured.gyro[i] - b_g * dt;
+    }
+  }
+  const nav::StrapdownMechanization mechanization;
+  mechanization.run(imu, initial_ins_, nominal_);
+}
+
+// --- discretise: A_t, C_t, u_t = C_t Θ_ref, Q_t and the INS at the epochs --------------------
+void TightInsGpsModel::discretise(const Eigen::VectorXd& theta_reference) {
+  discretizer_.run(nominal_, times_, imu_noise_, discrete_);
+  // From here on nothing throws: the discretiser checked that every epoch lies on the
+  // nominal trajectory.
+  const std::size_t T = times_.size() - 1;
+  std::size_t cursor = 0;
+  auto nominal_state = [](const nav::NominalSample& s) -> const nav::NavigationState& { return s.state; };
+  ins_at_epochs_[0] = state_at(nominal_, nominal_state, times_[0], cursor, what_);
+  for (std::size_t k = 1; k <= T; ++k) {
+    const nav::DiscreteInsErrorModel& model = discrete_[k - 1];
+    Epoch& e = epochs_[k];
+    e.transition.topLeftCorner<kInsStates, kInsStates>() = model.transition;
+    e.parameter_matrix.topRows<kInsStates>() = model.bias_input;
+    e.known_input.noalias() = e.parameter_matrix * theta_reference;
+    e.noise.topLeftCorner<kInsStates, kInsStates>() = model.noise_covariance;
+    e.ins_position = model.ins_position;
+    ins_at_epochs_[k] = state_at(nominal_, nominal_state, times_[k], cursor, what_);
+  }
+}
+
+// --- truth: true − INS at the epochs (the INS part changes with Θ_ref) -----------------------
+void TightInsGpsModel::truth() {
+  if (!true_states_) return;
+  Eigen::MatrixXd& states = *true_states_;
+  for (std::size_t k = 0; k < true_at_epochs_.size(); ++k)
+    states.col(static_cast<Eigen::Index>(k)).head<kInsStates>() =
+        nav::ins_error_state(true_at_epochs_[k], ins_at_epochs_[k]);
 }
 
 const DataSet& TightInsGpsModel::data() const {
@@ -428,9 +500,12 @@ void TightInsGpsModel::set_parameters(const Eigen::VectorXd& theta) {
 }
 
 void TightInsGpsModel::update_offsets() {
+  // C_t Θ by the same product as u_t = C_t Θ_ref, so that Θ = Θ_ref gives an offset of exactly 0.
+  Eigen::VectorXd& c_theta = scratch_;
   for (std::size_t k = 1; k < epochs_.size(); ++k) {
     Epoch& e = epochs_[k];
-    e.offset = e.known_input - e.parameter_matrix * theta_;
+    c_theta.noalias() = e.parameter_matrix * theta_;
+    e.offset = e.known_input - c_theta;
   }
 }
 

@@ -10,14 +10,31 @@
 /// Dynamics, eq. (1):  X_t = A_t X_{t−1} + u_t − C_t Θ + w_t,  w_t ~ N(0, Q_t):
 ///   - INS block: the phi-angle local-level error model of Groves (2013) §14.2.4, eqs.
 ///     (14.64)–(14.71), linearised on the nominal INS (StrapdownMechanization on the measured
-///     IMU from the data set's initial INS state) and discretised over each GNSS interval from
-///     the IMU-rate nominal trajectory (ins_error_discretization.hpp), including the IMU white
-///     noise of the data set (σ per sample);
+///     IMU minus Θ_ref, from the data set's initial INS state) and discretised over each GNSS
+///     interval from the IMU-rate nominal trajectory (ins_error_discretization.hpp), including
+///     the IMU white noise of the data set (σ per sample);
 ///   - clock block: ḃ = d + w_b, ḋ = w_d (PSDs S_b, S_d), A = [[1, Δt], [0, 1]],
 ///     Q = [[S_b Δt + S_d Δt³/3, S_d Δt²/2], [S_d Δt²/2, S_d Δt]] (as the pseudorange simulator);
-///   - u_t = C_t Θ_ref where Θ_ref (`nominal_bias`) is removed from the IMU before mechanizing
+///   - u_t = C_t Θ_ref where Θ_ref, the linearisation point, is removed from the IMU before
+///     mechanizing (rates: f̃ − b_a, ω̃ − b_g per sample; increments: Δv − b_a Δt, Δθ − b_g Δt):
+///     X is then the error of that corrected INS, and Θ keeps its meaning (the full biases),
+///     so X_t = A_t X_{t−1} − C_t (Θ − Θ_ref) + w_t. bind() linearises at `nominal_bias`
 ///     (default 0: the raw open-loop INS, u_t = 0 — exactly the paper's form).
-/// Everything is computed once in bind() and cached; a filter pass only reads it.
+///
+/// Linearisation point (Relinearization capability, LEARNERS.md "Linearisation point"):
+/// relinearize(Θ_ref) moves it, e.g. to a learner's current Θ̂, recomputing everything that
+/// depends on it — the nominal INS, A_t, C_t, u_t, Q_t, the INS positions p_t^INS of h_t,
+/// ins_solution() and true_states() — from the data read once by bind() (the IMU series, the
+/// initial state, the measurements, the truth tables). Θ (parameters()) is left alone, so after
+/// relinearize(Θ̂) with Θ = Θ̂ the offset u_t − C_t Θ is exactly zero. The result equals a fresh
+/// bind() with nominal_bias = Θ_ref bit for bit; on an error (non-finite result of the INS) the
+/// previous linearisation stays. Cost on takeoff-510 (51 000 IMU samples, 510 epochs): see
+/// docs/tight_ins_gps.md "Relinearisation" (bench/tight_ins_gps: BM_Relinearize); no heap
+/// allocation after the first call.
+///
+/// bind() = read (noise levels, IMU, initial state, epochs y/satellites/clock corrections/
+/// delays/R_t, prior, truth tables interpolated at the epochs) + mechanise (IMU − Θ_ref →
+/// nominal INS) + discretise (A_t, C_t, u_t, Q_t, p_t^INS) + truth (true − INS at the epochs).
 ///
 /// Measurement, eq. (2): y_t,i = ‖r_s,i − r‖ + Sagnac + b − c(Δtsv − TGD)_i [+ delays],
 /// r = g(p_t^INS + δp_t) (GeographicLib geodetic → ECEF), one row per satellite of the epoch
@@ -25,14 +42,16 @@
 /// the layout of navigation/gnss_measurement_columns.hpp.
 ///
 /// Capabilities: LinearDynamics (A_t, C_t, u_t; exact linear prediction in the UKF, the
-/// M-step of eq. (7)), Jacobians (A_t; analytic pseudorange Jacobian for the EKF).
+/// M-step of eq. (7)), Jacobians (A_t; analytic pseudorange Jacobian for the EKF),
+/// Relinearization (above).
 /// true_states(): true − INS from series "truth.trajectory" and the clock truth "truth.clock".
 ///
 /// Linearisation note (measured, see tests/tight_ins_gps): with the scenario's biases the raw
 /// open-loop INS drifts by ~17 km / 80 m/s / 0.03 rad in 510 s; the linear model reproduces that
 /// drift to ~1 %, but the unmodelled second-order terms (e.g. ½|ρ|²g ≈ 4e-3 m/s²) are far above
 /// the IMU noise level, so a filter on the raw linearisation is overconfident late in the run.
-/// `nominal_bias` = the known Θ keeps the INS errors small and the filter consistent.
+/// `nominal_bias` = the known Θ (or relinearize(Θ̂) as Θ̂ improves) keeps the INS errors small
+/// and the filter consistent.
 
 #include <Eigen/Core>
 #include <optional>
@@ -41,12 +60,15 @@
 
 #include "estgraph/model.hpp"
 #include "estgraph/navigation/earth_model.hpp"
+#include "estgraph/navigation/imu_sample.hpp"
+#include "estgraph/navigation/ins_error_discretization.hpp"
 #include "estgraph/navigation/navigation_state.hpp"
+#include "estgraph/navigation/strapdown_mechanization.hpp"
 #include "estgraph/plugin.hpp"
 
 namespace estgraph::plugins {
 
-class TightInsGpsModel final : public Model, public LinearDynamics, public Jacobians {
+class TightInsGpsModel final : public Model, public LinearDynamics, public Jacobians, public Relinearization {
  public:
   static constexpr int kStateDimension = 11;
   static constexpr int kParameterDimension = 6;
@@ -83,6 +105,7 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
 
   const LinearDynamics* linear_dynamics() const override { return this; }
   const Jacobians* jacobians() const override { return this; }
+  Relinearization* relinearization() override { return this; }
   std::optional<Eigen::MatrixXd> true_states() const override { return true_states_; }
 
   // LinearDynamics
@@ -96,8 +119,18 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
   void measurement_jacobian(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
                             Eigen::Ref<Eigen::MatrixXd> H) const override;
 
-  /// The nominal INS solution at epochs 0..T (after bind()), e.g. to turn estimated errors
-  /// into a navigation solution: true ≈ INS + X̂.
+  // Relinearization
+  /// Θ_ref of the current A_t, C_t, u_t, Q_t (after bind(): `nominal_bias`), size 6.
+  Eigen::VectorXd linearization_point() const override;
+  /// Re-mechanises the measured IMU minus Θ_ref (size 6, finite) and recomputes A_t, C_t,
+  /// u_t = C_t Θ_ref, Q_t, p_t^INS, ins_solution() and true_states(); Θ unchanged. Throws
+  /// DataError when not bound, ConfigError on a wrong size, NumericalError on a non-finite
+  /// Θ_ref or when the INS leaves the domain of the mechanization (the model keeps its previous
+  /// linearisation then).
+  void relinearize(const Eigen::VectorXd& theta_reference) override;
+
+  /// The nominal INS solution at epochs 0..T (after bind(), of the current linearisation
+  /// point), e.g. to turn estimated errors into a navigation solution: true ≈ INS + X̂.
   const std::vector<navigation::NavigationState>& ins_solution() const { return ins_at_epochs_; }
 
  private:
@@ -118,6 +151,11 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
 
   const Epoch& epoch(int t, const char* what) const;
   void update_offsets();
+  // The steps of bind(); relinearize() repeats the last three.
+  void read(const DataSet& data);                          ///< what does not depend on Θ_ref
+  void mechanise(const Eigen::VectorXd& theta_reference);  ///< corrected IMU → nominal_
+  void discretise(const Eigen::VectorXd& theta_reference); ///< nominal_ → A_t, C_t, u_t, Q_t, p_t^INS
+  void truth();                                            ///< true − INS at the epochs
 
   std::string node_;
   // Configuration (optional values resolved against the data set in bind()).
@@ -126,17 +164,31 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
   std::optional<Eigen::Vector3d> prior_position_sigma_, prior_velocity_sigma_, prior_attitude_sigma_;
   std::optional<double> prior_clock_bias_, prior_clock_bias_sigma_, prior_clock_drift_sigma_;
   Eigen::VectorXd theta_;
-  Eigen::VectorXd nominal_bias_;
+  Eigen::VectorXd nominal_bias_;  ///< the parameter: bind()'s linearisation point
   bool atmospheric_corrections_ = true;
 
-  // Bound state.
+  // Read once by bind().
   DataSetPtr data_;
+  std::string what_;  ///< "node '…' (model.tight_ins_gps), data set '…'", for messages
   int epoch_count_ = 0;
+  std::vector<double> times_;                 ///< t_0..t_T, s
+  navigation::ImuSeries measured_imu_;        ///< series "imu" as read
+  navigation::NavigationState initial_ins_;   ///< the data set's initial INS state
+  navigation::ImuWhiteNoise imu_noise_;
+  std::vector<navigation::NavigationState> true_at_epochs_;  ///< truth at t_0..t_T (empty: none)
   std::vector<Epoch> epochs_;  ///< index t = 0..T (entry 0: t_0 only)
   Eigen::VectorXd initial_mean_;
   Eigen::MatrixXd initial_covariance_;
+
+  // The current linearisation (mechanise(), discretise(), truth()) and its work buffers.
+  Eigen::VectorXd linearization_point_;
+  navigation::ImuSeries corrected_imu_;              ///< measured IMU − Θ_ref
+  std::vector<navigation::NominalSample> nominal_;  ///< its strapdown solution, every IMU row
+  navigation::InsErrorModelDiscretizer discretizer_;
+  std::vector<navigation::DiscreteInsErrorModel> discrete_;
   std::optional<Eigen::MatrixXd> true_states_;
   std::vector<navigation::NavigationState> ins_at_epochs_;
+  Eigen::VectorXd scratch_;  ///< C_t Θ in update_offsets()
 };
 
 }  // namespace estgraph::plugins

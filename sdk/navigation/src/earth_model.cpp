@@ -25,6 +25,7 @@ EarthModel::EarthModel(double equatorial_radius, double flattening, double gravi
       flattening_(flattening),
       rotation_rate_(rotation_rate),
       ellipsoid_(equatorial_radius, flattening),
+      eccentricity_squared_(ellipsoid_.EccentricitySq()),
       geocentric_(equatorial_radius, flattening),
       // geometricp = true: the fourth argument is the flattening, not J2.
       normal_gravity_(equatorial_radius, gravitational_constant, rotation_rate, flattening, true) {}

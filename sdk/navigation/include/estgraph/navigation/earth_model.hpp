@@ -17,6 +17,7 @@
 #include <GeographicLib/Ellipsoid.hpp>
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/NormalGravity.hpp>
+#include <cmath>
 
 namespace estgraph::navigation {
 
@@ -39,7 +40,7 @@ class EarthModel {
 
   double equatorial_radius() const { return equatorial_radius_; }  ///< a, m
   double flattening() const { return flattening_; }                ///< f
-  double eccentricity_squared() const { return ellipsoid_.EccentricitySq(); }  ///< e²
+  double eccentricity_squared() const { return eccentricity_squared_; }  ///< e² (GeographicLib)
   double rotation_rate() const { return rotation_rate_; }           ///< ω_ie, rad/s
 
   /// Meridian radius of curvature R_N(φ) = a(1−e²)/(1−e² sin²φ)^{3/2}, m
@@ -48,6 +49,22 @@ class EarthModel {
   /// Prime-vertical (transverse) radius of curvature R_E(φ) = a/(1−e² sin²φ)^{1/2}, m
   /// (GeographicLib::Ellipsoid::TransverseCurvatureRadius).
   double prime_vertical_radius(double latitude) const;
+
+  /// Both radii of curvature, m, from sin φ when the caller has it already (the strapdown
+  /// mechanization and the error model need sin φ and cos φ anyway): the expressions of
+  /// GeographicLib::Ellipsoid::MeridionalCurvatureRadius / TransverseCurvatureRadius with this
+  /// ellipsoid's a and e², without their degree conversion and second sine. Equal to
+  /// meridian_radius() / prime_vertical_radius() to round-off (a few 1e-16 relative).
+  struct CurvatureRadii {
+    double meridian = 0.0;        ///< R_N, m
+    double prime_vertical = 0.0;  ///< R_E, m
+  };
+  CurvatureRadii radii_from_sine(double sin_latitude) const {
+    const double w = 1.0 - eccentricity_squared_ * sin_latitude * sin_latitude;
+    const double sqrt_w = std::sqrt(w);
+    return CurvatureRadii{equatorial_radius_ * (1.0 - eccentricity_squared_) / (w * sqrt_w),
+                          equatorial_radius_ / sqrt_w};
+  }
 
   /// Normal gravity g_n (gravitation + centrifugal acceleration of the rotating Earth, i.e. the
   /// "acceleration due to gravity" of Groves (2013) §2.4.7) at (φ, h), NED components, m/s².
@@ -85,6 +102,7 @@ class EarthModel {
   double flattening_;
   double rotation_rate_;
   GeographicLib::Ellipsoid ellipsoid_;
+  double eccentricity_squared_;  ///< ellipsoid_.EccentricitySq()
   GeographicLib::Geocentric geocentric_;
   GeographicLib::NormalGravity normal_gravity_;
 };

@@ -63,6 +63,13 @@ struct InsLinearizationPoint {
 void ins_error_dynamics_without_specific_force(const InsLinearizationPoint& point,
                                                InsErrorMatrix& F,
                                                const EarthModel& earth = EarthModel::wgs84());
+/// The same with the gravity partials given: `gravity_gradient` = ∂g_n/∂(φ, λ, h) (rows N, E,
+/// D; columns per rad, per rad, per m), e.g. from NormalGravityGrid along a trajectory. No
+/// gravity evaluation, one sine and cosine.
+void ins_error_dynamics_without_specific_force(const InsLinearizationPoint& point,
+                                               const Eigen::Matrix3d& gravity_gradient,
+                                               InsErrorMatrix& F,
+                                               const EarthModel& earth = EarthModel::wgs84());
 
 /// Sets the specific-force coupling F_vρ = −[f_ib_n ×] (block rows 0..2, columns 3..5).
 void set_specific_force_coupling(const Eigen::Vector3d& f_ib_n, InsErrorMatrix& F);

@@ -22,6 +22,13 @@
 /// derivatives (doubling the IMU rate divides the truncation error by 16). The reconstruction
 /// uses the sample after the next one (one sample of look-ahead), which a batch INS can afford.
 ///
+/// Earth terms: run() evaluates normal gravity through a NormalGravityGrid (GeographicLib at
+/// the nodes of a 390 m × 32 m latitude/height grid, biquadratic in between: equal to
+/// EarthModel::gravity_n to GeographicLib's own round-off, ~1.5e-14 m/s²; 20 ns instead of
+/// 0.2 µs per RK4 stage); step() and derivative() call EarthModel::gravity_n. The radii come from
+/// the one sin φ / cos φ per stage (EarthModel::radii_from_sine). run() allocates nothing but
+/// its output (the vector overload reuses the caller's storage).
+///
 /// Sign conventions of errors (for error-state models built on this mechanization): see
 /// navigation_error.hpp.
 
@@ -32,6 +39,7 @@
 #include "estgraph/navigation/imu_interpolation.hpp"
 #include "estgraph/navigation/imu_sample.hpp"
 #include "estgraph/navigation/navigation_state.hpp"
+#include "estgraph/navigation/normal_gravity_grid.hpp"
 
 namespace estgraph::navigation {
 
@@ -70,6 +78,9 @@ class StrapdownMechanization {
   /// Throws DataError for unusable IMU data, NumericalError when the state leaves the domain
   /// of the NED mechanization (|φ| ≥ 89.99°, non-finite values), naming the time.
   std::vector<NominalSample> run(const ImuSeries& imu, const NavigationState& initial) const;
+  /// As run(), writing into `nominal` (resized to imu.size() rows; the vector's storage is
+  /// reused, so a caller that re-mechanizes the same series allocates only the first time).
+  void run(const ImuSeries& imu, const NavigationState& initial, std::vector<NominalSample>& nominal) const;
   /// As run(), handing each sample to `visit(k, sample)` instead of storing them.
   void run(const ImuSeries& imu, const NavigationState& initial,
            const std::function<void(int, const NominalSample&)>& visit) const;
@@ -87,12 +98,18 @@ class StrapdownMechanization {
                          const Eigen::Vector3d& w_ib_b) const;
 
  private:
-  /// derivative(), also filling the Earth terms (radii, rates, g_n, f_n) of `terms`.
+  /// derivative(), also filling the Earth terms (radii, rates, g_n, f_n) of `terms` when it is
+  /// not null; gravity from `grid` when it is not null, else from EarthModel::gravity_n; sin φ
+  /// and cos φ of the state given.
   NavigationDerivative evaluate(const NavigationState& state, const Eigen::Vector3d& f_b,
-                                const Eigen::Vector3d& w_ib_b, NominalSample& terms) const;
+                                const Eigen::Vector3d& w_ib_b, NominalSample* terms, NormalGravityGrid* grid,
+                                double sin_latitude, double cos_latitude) const;
   /// step(), also returning the nominal sample at the start of the step.
   NavigationState step(const NavigationState& state, const ImuStepInput& input,
-                       Eigen::Vector3d* position_compensation, NominalSample& start) const;
+                       Eigen::Vector3d* position_compensation, NominalSample& start,
+                       NormalGravityGrid* grid) const;
+  template <typename Slot, typename Done>
+  void run_with(const ImuSeries& imu, const NavigationState& initial, Slot&& slot, Done&& done) const;
 
   const EarthModel& earth_;
 };
