@@ -26,6 +26,27 @@ add_executable(test_tight_ins_gps_model test_tight_ins_gps_model.cpp)
 target_link_libraries(test_tight_ins_gps_model PRIVATE tight_ins_gps_test_support GTest::gtest_main)
 gtest_discover_tests(test_tight_ins_gps_model DISCOVERY_TIMEOUT 60)
 
+# Relinearization: relinearize(Θ_ref) = a fresh bind at Θ_ref, bit for bit; no allocation
+# after the first call (malloc is interposed in this executable).
+add_executable(test_tight_ins_gps_relinearization test_tight_ins_gps_relinearization.cpp)
+target_link_libraries(test_tight_ins_gps_relinearization PRIVATE tight_ins_gps_test_support GTest::gtest_main)
+gtest_discover_tests(test_tight_ins_gps_relinearization DISCOVERY_TIMEOUT 60)
+
+# The fast paths of sdk/navigation that relinearisation relies on (gravity grid, mechanization,
+# backward discretisation, AVX2 loops) against the direct computations.
+add_executable(test_navigation_kernels test_navigation_kernels.cpp)
+target_link_libraries(test_navigation_kernels PRIVATE tight_ins_gps_test_support GTest::gtest_main)
+gtest_discover_tests(test_navigation_kernels DISCOVERY_TIMEOUT 60)
+
+# source.ins_gnss_simulator's process-wide cache of the deterministic part of a scenario (the
+# plugin's classes compiled in, so that the test sees the cache the source uses).
+set(INS_GNSS_SIMULATOR_DIR ${PROJECT_SOURCE_DIR}/plugins/source/ins_gnss_simulator)
+add_executable(test_ins_gnss_simulator_cache test_ins_gnss_simulator_cache.cpp
+  ${INS_GNSS_SIMULATOR_DIR}/ins_gnss_simulator_source.cpp ${INS_GNSS_SIMULATOR_DIR}/scenario_file.cpp)
+target_include_directories(test_ins_gnss_simulator_cache PRIVATE ${INS_GNSS_SIMULATOR_DIR})
+target_link_libraries(test_ins_gnss_simulator_cache PRIVATE tight_ins_gps_test_support yaml-cpp GTest::gtest_main)
+gtest_discover_tests(test_ins_gnss_simulator_cache DISCOVERY_TIMEOUT 60)
+
 # (c) UKF + URTS Monte Carlo consistency: 10 runs in the default suite, 50 runs labelled long.
 add_executable(test_tight_ukf_consistency test_tight_ukf_consistency.cpp)
 target_link_libraries(test_tight_ukf_consistency PRIVATE tight_ins_gps_test_support GTest::gtest_main)

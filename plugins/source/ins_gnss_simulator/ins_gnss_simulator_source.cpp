@@ -1,7 +1,13 @@
 #include "ins_gnss_simulator_source.hpp"
 
+#include <atomic>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <sstream>
+#include <tuple>
 
 #include "estgraph/error.hpp"
 #include "estgraph/navigation/imu_error_model.hpp"
@@ -22,6 +28,87 @@ Eigen::Vector3d vector3_parameter(const Parameters& params, const std::string& n
   if (v.size() == 1) return Eigen::Vector3d::Constant(v(0));
   if (v.size() != 3) params.fail(name, "must be a number (all axes) or a list of 3 numbers");
   return v;
+}
+
+// 64-bit FNV-1a over a file's bytes, continuing from `hash` (0 and a marker when unreadable:
+// then reading the scenario reports the problem).
+std::uint64_t hash_file(const std::filesystem::path& file, std::uint64_t hash) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return hash ^ 0x9e3779b97f4a7c15ULL;
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (unsigned char c : bytes) {
+    hash ^= c;
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+constexpr std::uint64_t kFnvOffset = 0xcbf29ce484222325ULL;
+
+// A process-wide cache of immutable values (`build()` returns a shared_ptr to one) built once per key: the map is guarded by a mutex;
+// each entry has its own once_flag, so a value is built by the first caller while later callers
+// of that key wait (and of other keys do not). A failed build is retried by the next caller.
+// At most `capacity` entries; the least recently used one goes first.
+template <typename Key, typename Value>
+class ProcessCache {
+ public:
+  explicit ProcessCache(std::size_t capacity) : capacity_(capacity) {}
+
+  template <typename Build>
+  std::shared_ptr<const Value> get(const Key& key, Build&& build) {
+    std::shared_ptr<Slot> slot;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = slots_.find(key);
+      if (it == slots_.end()) {
+        if (slots_.size() >= capacity_) {
+          auto oldest = slots_.begin();
+          for (auto i = slots_.begin(); i != slots_.end(); ++i)
+            if (i->second->last_use < oldest->second->last_use) oldest = i;
+          slots_.erase(oldest);
+        }
+        it = slots_.emplace(key, std::make_shared<Slot>()).first;
+      }
+      it->second->last_use = ++clock_;
+      slot = it->second;
+    }
+    std::call_once(slot->once, [&] {
+      slot->value = build();
+      ++built_;
+    });
+    return slot->value;
+  }
+  std::size_t size() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return slots_.size();
+  }
+  std::size_t built() const { return built_.load(); }
+
+ private:
+  struct Slot {
+    std::once_flag once;
+    std::shared_ptr<const Value> value;
+    std::uint64_t last_use = 0;
+  };
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::map<Key, std::shared_ptr<Slot>> slots_;
+  std::uint64_t clock_ = 0;
+  std::atomic<std::size_t> built_{0};
+};
+
+// (canonical scenario file, hash of it and its navigation file)
+using ScenarioKey = std::tuple<std::string, std::uint64_t>;
+// … and the parameters that change the deterministic part: IMU rate, IMU kind.
+using TruthKey = std::tuple<std::string, std::uint64_t, double, int>;
+
+ProcessCache<ScenarioKey, nav::GnssScenarioSimulator>& gnss_cache() {
+  static ProcessCache<ScenarioKey, nav::GnssScenarioSimulator> cache(InsGnssSimulatorSource::kCachedScenarios);
+  return cache;
+}
+
+ProcessCache<TruthKey, InsGnssSimulatorSource::Truth>& truth_cache() {
+  static ProcessCache<TruthKey, InsGnssSimulatorSource::Truth> cache(InsGnssSimulatorSource::kCachedScenarios);
+  return cache;
 }
 
 }  // namespace
@@ -87,36 +174,66 @@ InsGnssSimulatorSource::InsGnssSimulatorSource(const Parameters& params) {
       throw ConfigError(m.str());
     }
   }
+  // The cache key: the file's canonical path and the hash of its contents (and, below, of its
+  // navigation file).
+  std::error_code ignored;
+  canonical_file_ = std::filesystem::weakly_canonical(scenario_.file, ignored).string();
+  if (canonical_file_.empty()) canonical_file_ = scenario_.file.string();
+  content_hash_ = hash_file(scenario_.file, kFnvOffset);
   if (scenario_.gnss && !scenario_.gnss.IsNull()) {  // a default YAML::Node is Null, not absent
-    // Parsed and its navigation file read now, so a bad section fails before the first run.
+    // Parsed and its navigation file read now (or found in the process-wide cache), so a bad
+    // section fails before the first run.
     try {
-      gnss_ = std::make_unique<nav::GnssScenarioSimulator>(nav::parse_gnss_scenario(
-          yaml_node_value(scenario_.gnss, scenario_.file.string()), scenario_.file.parent_path()));
+      nav::GnssScenario section = nav::parse_gnss_scenario(yaml_node_value(scenario_.gnss, scenario_.file.string()),
+                                                           scenario_.file.parent_path());
+      if (!section.navigation_file.empty()) content_hash_ = hash_file(section.navigation_file, content_hash_);
+      gnss_ = gnss_cache().get(ScenarioKey(canonical_file_, content_hash_),
+                               [&] { return std::make_shared<const nav::GnssScenarioSimulator>(std::move(section)); });
     } catch (const Error& e) {
       throw ConfigError(std::string(e.what()) + " (node '" + params.node() + "', parameter 'scenario')");
     }
   }
 }
 
-const InsGnssSimulatorSource::Truth& InsGnssSimulatorSource::truth() {
+std::size_t InsGnssSimulatorSource::cached_scenarios() { return truth_cache().size(); }
+
+std::size_t InsGnssSimulatorSource::truths_built() { return truth_cache().built(); }
+
+std::shared_ptr<const InsGnssSimulatorSource::Truth> InsGnssSimulatorSource::truth() {
   std::call_once(truth_once_, [this] {
-    auto t = std::make_unique<Truth>();
-    const nav::TrajectoryGenerator trajectory(scenario_.start, scenario_.segments,
-                                              nav::EarthModel::wgs84(), scenario_.trajectory_step);
-    const nav::ImuSimulator simulator(trajectory);
-    t->imu = simulator.simulate(scenario_.imu_rate_hz, scenario_.imu_kind);
-    std::vector<nav::NavigationState> states;
-    states.reserve(t->imu.time.size());
-    for (double time : t->imu.time) states.push_back(trajectory.state(time));
-    t->trajectory = nav::ins_data::trajectory_table(states);
-    t->initial = states.front();
-    truth_ = std::move(t);
+    const TruthKey key(canonical_file_, content_hash_, scenario_.imu_rate_hz, static_cast<int>(scenario_.imu_kind));
+    truth_ = truth_cache().get(key, [this] {
+      Truth t;
+      const nav::TrajectoryGenerator trajectory(scenario_.start, scenario_.segments, nav::EarthModel::wgs84(),
+                                                scenario_.trajectory_step);
+      const nav::ImuSimulator simulator(trajectory);
+      t.imu = simulator.simulate(scenario_.imu_rate_hz, scenario_.imu_kind);
+      t.imu_table = t.imu.to_table();
+      std::vector<nav::NavigationState> states;
+      states.reserve(t.imu.time.size());
+      for (double time : t.imu.time) states.push_back(trajectory.state(time));
+      t.trajectory = nav::ins_data::trajectory_table(states);
+      t.initial = states.front();
+      if (gnss_) {
+        // The epochs and the truth table of every run's data set (see generate()).
+        DataSet epochs;
+        epochs.name = scenario_.name;
+        epochs.initial_time = scenario_.start.time;
+        epochs.epochs.resize(static_cast<std::size_t>(std::lround(scenario_.duration * scenario_.epoch_rate_hz)));
+        for (std::size_t k = 1; k <= epochs.epochs.size(); ++k)
+          epochs.epochs[k - 1].time = scenario_.start.time + static_cast<double>(k) / scenario_.epoch_rate_hz;
+        epochs.series[nav::ins_data::kTrajectorySeries] = t.trajectory;
+        t.gnss = gnss_->geometry(epochs);
+      }
+      return std::make_shared<const Truth>(std::move(t));
+    });
   });
-  return *truth_;
+  return truth_;
 }
 
 DataSetPtr InsGnssSimulatorSource::generate(const RunContext& context) {
-  const Truth& t = truth();
+  const std::shared_ptr<const Truth> shared = truth();
+  const Truth& t = *shared;
   auto data = std::make_shared<DataSet>();
   data->name = scenario_.name;
   data->time_scale = "s";
@@ -127,7 +244,7 @@ DataSetPtr InsGnssSimulatorSource::generate(const RunContext& context) {
   nav::ImuBiasHistory biases;
   const nav::ImuSeries measured = errors.apply(t.imu, random, &biases);
   data->series[nav::ins_data::kImuSeries] = measured.to_table();
-  data->series[nav::ins_data::kTrueImuSeries] = t.imu.to_table();
+  data->series[nav::ins_data::kTrueImuSeries] = t.imu_table;
   data->series[nav::ins_data::kTrajectorySeries] = t.trajectory;
   if (scenario_.imu_errors.has_random_walk()) {
     Eigen::MatrixXd b(t.imu.size(), 7);
@@ -166,9 +283,10 @@ DataSetPtr InsGnssSimulatorSource::generate(const RunContext& context) {
     data->epochs[static_cast<size_t>(k - 1)].time =
         scenario_.start.time + static_cast<double>(k) / scenario_.epoch_rate_hz;
   if (gnss_) {
-    // Its own stream, so the IMU errors of a seed do not change when GNSS settings do.
+    // Its own stream, so the IMU errors of a seed do not change when GNSS settings do; the
+    // noise-free geometry of these epochs is the shared one.
     Random gnss_random(Random::derive(context.seed, Random::hash("gnss")));
-    gnss_->apply(*data, gnss_random);
+    gnss_->apply(*data, gnss_random, *t.gnss);
   }
   return data;
 }

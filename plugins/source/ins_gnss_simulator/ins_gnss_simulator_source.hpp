@@ -6,23 +6,54 @@
 /// scenario file (scenario_file.hpp). The data set layout is that of
 /// estgraph/navigation/ins_data_set.hpp.
 ///
-/// The deterministic part (trajectory, error-free IMU, truth table) is computed once per
-/// plugin instance and shared by all runs; only the sensor errors are drawn per run.
+/// What does not depend on the run — the trajectory, the error-free IMU and its table, the
+/// truth trajectory table, and with a `gnss:` section the noise-free satellite geometry of every
+/// epoch (navigation::GnssEpochGeometry: visibility, light-time solutions, delays) and the
+/// parsed section with its navigation file — is built once per *process* and shared, read-only,
+/// by every instance and thread that simulates the same scenario: the host creates a new source
+/// per Monte Carlo run, and a campaign now pays for it once instead of once per run. Per run
+/// only the sensor errors, the initial INS error, the receiver clock and the pseudorange noise
+/// are drawn; the data are bit for bit those of the uncached computation.
+///
+/// The process-wide cache (a mutex and a map; each entry built once, by the first instance that
+/// needs it, while the others wait for that entry only) is keyed by everything that part depends
+/// on: the scenario file's canonical path and a 64-bit FNV-1a hash of its contents and of its
+/// navigation file's, and the parameters that change it (imu_rate_hz, imu_kind). The sensor-error
+/// parameters (biases, noise) do not enter the key. At most kCachedScenarios entries are kept,
+/// the least recently used dropped first (an entry lives on while a source holds it).
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 
+#include "estgraph/navigation/gnss_epoch_simulation.hpp"
 #include "estgraph/navigation/gnss_scenario.hpp"
 #include "estgraph/navigation/imu_sample.hpp"
 #include "estgraph/navigation/navigation_state.hpp"
 #include "estgraph/plugin.hpp"
 #include "estgraph/source.hpp"
+#include "estgraph/table.hpp"
 #include "scenario_file.hpp"
 
 namespace estgraph::ins_gnss_simulator {
 
 class InsGnssSimulatorSource : public Source {
  public:
+  /// Scenarios kept in the process-wide cache (each ~10 MB for takeoff-510).
+  static constexpr std::size_t kCachedScenarios = 8;
+
+  /// The deterministic part of a scenario, shared by all runs.
+  struct Truth {
+    navigation::ImuSeries imu;            ///< error-free IMU at the IMU rate
+    Table imu_table;                      ///< imu.to_table(): series "imu.true"
+    Table trajectory;                     ///< series "truth.trajectory", one row per IMU row
+    navigation::NavigationState initial;  ///< true state at t_0
+    /// Noise-free GNSS geometry of epochs 0..T (scenarios with a gnss: section).
+    std::optional<navigation::GnssEpochGeometry> gnss;
+  };
+
   static PluginManifest manifest();
   explicit InsGnssSimulatorSource(const Parameters& params);
 
@@ -30,19 +61,22 @@ class InsGnssSimulatorSource : public Source {
 
   const Scenario& scenario() const { return scenario_; }
 
- private:
-  struct Truth {
-    navigation::ImuSeries imu;
-    Table trajectory;
-    navigation::NavigationState initial;
-  };
-  const Truth& truth();
+  /// This instance's shared deterministic part (built on first use; the same object for every
+  /// instance on the same scenario and parameters).
+  std::shared_ptr<const Truth> truth();
+  /// Entries in the process-wide cache of deterministic parts (tests).
+  static std::size_t cached_scenarios();
+  /// Deterministic parts built so far in this process (tests, benchmarks).
+  static std::size_t truths_built();
 
+ private:
   Scenario scenario_;
-  /// The scenario's `gnss:` section (initial INS error + pseudoranges); null without one.
-  std::unique_ptr<navigation::GnssScenarioSimulator> gnss_;
+  std::uint64_t content_hash_ = 0;  ///< of the scenario file and its navigation file
+  std::string canonical_file_;
+  /// The scenario's `gnss:` section (initial INS error + pseudoranges), shared; null without one.
+  std::shared_ptr<const navigation::GnssScenarioSimulator> gnss_;
   std::once_flag truth_once_;
-  std::unique_ptr<Truth> truth_;
+  std::shared_ptr<const Truth> truth_;
 };
 
 }  // namespace estgraph::ins_gnss_simulator

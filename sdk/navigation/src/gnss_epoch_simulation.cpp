@@ -39,19 +39,19 @@ GeodeticPosition position_at(const std::vector<NavigationState>& rows, double t,
 
 }  // namespace
 
-void simulate_gnss_epochs(DataSet& data, const SatelliteSource& satellites,
-                          const GnssEpochSimulationOptions& options, Random& random) {
+GnssEpochGeometry gnss_epoch_geometry(const DataSet& data, const SatelliteSource& satellites,
+                                      const GnssEpochSimulationOptions& options) {
   if (data.epochs.empty()) {
     throw DataError("simulate_gnss_epochs: data set '" + data.name + "' has no epochs to fill");
-  }
-  if (!(options.initial_clock_bias_sigma >= 0.0) || !(options.initial_clock_drift_sigma >= 0.0)) {
-    throw ConfigError("simulate_gnss_epochs: initial clock sigmas must be >= 0");
   }
   const std::vector<NavigationState> truth = ins_data::read_trajectory_table(
       data.require_series(ins_data::kTrajectorySeries), "data set '" + data.name + "'");
 
+  GnssEpochGeometry geometry;
+  geometry.initial_time = data.initial_time;
   const int T = data.epoch_count();
-  std::vector<double> times(static_cast<std::size_t>(T) + 1);
+  std::vector<double>& times = geometry.times;
+  times.resize(static_cast<std::size_t>(T) + 1);
   times[0] = data.initial_time;
   for (int k = 1; k <= T; ++k) times[static_cast<std::size_t>(k)] = data.epoch(k).time;
 
@@ -64,6 +64,37 @@ void simulate_gnss_epochs(DataSet& data, const SatelliteSource& satellites,
     r_e_receiver.col(static_cast<Eigen::Index>(k)) =
         earth.geodetic_to_ecef(position_at(truth, times[k], cursor, data.name));
   }
+  // The mask, the geometry and the delays do not depend on the clock or the noise.
+  geometry.epochs = PseudorangeSimulator(satellites, options.pseudorange).geometry(gps_times, r_e_receiver);
+  return geometry;
+}
+
+void simulate_gnss_epochs(DataSet& data, const SatelliteSource& satellites,
+                          const GnssEpochSimulationOptions& options, Random& random) {
+  if (data.epochs.empty()) {
+    throw DataError("simulate_gnss_epochs: data set '" + data.name + "' has no epochs to fill");
+  }
+  if (!(options.initial_clock_bias_sigma >= 0.0) || !(options.initial_clock_drift_sigma >= 0.0)) {
+    throw ConfigError("simulate_gnss_epochs: initial clock sigmas must be >= 0");
+  }
+  simulate_gnss_epochs(data, gnss_epoch_geometry(data, satellites, options), satellites, options, random);
+}
+
+void simulate_gnss_epochs(DataSet& data, const GnssEpochGeometry& geometry, const SatelliteSource& satellites,
+                          const GnssEpochSimulationOptions& options, Random& random) {
+  if (!(options.initial_clock_bias_sigma >= 0.0) || !(options.initial_clock_drift_sigma >= 0.0)) {
+    throw ConfigError("simulate_gnss_epochs: initial clock sigmas must be >= 0");
+  }
+  const int T = data.epoch_count();
+  bool same = static_cast<int>(geometry.times.size()) == T + 1 && geometry.epochs.size() == geometry.times.size() &&
+              data.initial_time == geometry.initial_time && T >= 1;
+  for (int k = 1; same && k <= T; ++k) same = data.epoch(k).time == geometry.times[static_cast<std::size_t>(k)];
+  if (!same) {
+    throw DataError("simulate_gnss_epochs: data set '" + data.name + "' (" + std::to_string(T) +
+                    " epochs) does not have the epoch times the precomputed GNSS geometry was made for (" +
+                    std::to_string(geometry.times.empty() ? 0 : geometry.times.size() - 1) + " epochs)");
+  }
+  const std::vector<double>& times = geometry.times;
 
   PseudorangeSimulatorOptions pseudorange = options.pseudorange;
   if (options.initial_clock_bias_sigma > 0.0)
@@ -71,7 +102,7 @@ void simulate_gnss_epochs(DataSet& data, const SatelliteSource& satellites,
   if (options.initial_clock_drift_sigma > 0.0)
     pseudorange.clock.initial_drift += options.initial_clock_drift_sigma * random.normal();
   const PseudorangeSimulator simulator(satellites, pseudorange);
-  const std::vector<SimulatedGnssEpoch> simulated = simulator.simulate(gps_times, r_e_receiver, random);
+  const std::vector<SimulatedGnssEpoch> simulated = simulator.simulate(geometry.epochs, random);
 
   Eigen::MatrixXd clock(static_cast<Eigen::Index>(times.size()), 3);
   for (std::size_t k = 0; k < times.size(); ++k) {

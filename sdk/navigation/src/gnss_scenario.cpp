@@ -159,4 +159,16 @@ void GnssScenarioSimulator::apply(DataSet& data, Random& random) const {
     data.attributes["gnss.navigation_file"] = Value::string(scenario_.navigation_file.string());
 }
 
+GnssEpochGeometry GnssScenarioSimulator::geometry(const DataSet& data) const {
+  return gnss_epoch_geometry(data, *satellites_, scenario_.simulation);
+}
+
+void GnssScenarioSimulator::apply(DataSet& data, Random& random, const GnssEpochGeometry& geometry) const {
+  // The initial INS error does not change the truth trajectory the geometry was made from.
+  if (scenario_.initial_ins_error) draw_initial_ins_error(data, *scenario_.initial_ins_error, random);
+  simulate_gnss_epochs(data, geometry, *satellites_, scenario_.simulation, random);
+  if (!scenario_.navigation_file.empty())
+    data.attributes["gnss.navigation_file"] = Value::string(scenario_.navigation_file.string());
+}
+
 }  // namespace estgraph::navigation

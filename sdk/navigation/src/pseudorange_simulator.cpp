@@ -83,23 +83,41 @@ SimulatedGnssEpoch PseudorangeSimulator::simulate_epoch(const GpsTime& time, con
   return epoch;
 }
 
-std::vector<SimulatedGnssEpoch> PseudorangeSimulator::simulate(const std::vector<GpsTime>& times,
-                                                               const Eigen::Ref<const Eigen::Matrix3Xd>& r_e_receiver,
-                                                               Random& random) const {
+std::vector<SimulatedGnssEpoch> PseudorangeSimulator::geometry(const std::vector<GpsTime>& times,
+                                                               const Eigen::Ref<const Eigen::Matrix3Xd>& r_e_receiver) const {
   if (static_cast<Eigen::Index>(times.size()) != r_e_receiver.cols()) {
     throw DataError("pseudorange simulator: expected one receiver position per epoch (got " +
                     std::to_string(times.size()) + " epochs and " + std::to_string(r_e_receiver.cols()) +
                     " positions)");
   }
-  std::vector<SimulatedGnssEpoch> epochs;
-  epochs.reserve(times.size());
-  double bias = options_.clock.initial_bias, drift = options_.clock.initial_drift;
+  std::vector<SimulatedGnssEpoch> epochs(times.size());
   for (std::size_t k = 0; k < times.size(); ++k) {
+    if (k > 0 && !(times[k] - times[k - 1] > 0.0)) {
+      throw DataError("pseudorange simulator: expected increasing epoch times (epoch " + std::to_string(k) +
+                      " at " + times[k].str() + " is not after " + times[k - 1].str() + ")");
+    }
+    SimulatedGnssEpoch& epoch = epochs[k];
+    epoch.time = times[k];
+    epoch.r_e_receiver = r_e_receiver.col(static_cast<Eigen::Index>(k));
+    for (int prn : source_.prns()) {
+      std::optional<SimulatedPseudorange> s = geometry(prn, times[k], epoch.r_e_receiver);
+      if (!s || s->elevation < options_.elevation_mask) continue;
+      epoch.satellites.push_back(*s);
+    }
+  }
+  return epochs;
+}
+
+std::vector<SimulatedGnssEpoch> PseudorangeSimulator::simulate(const std::vector<SimulatedGnssEpoch>& geometry,
+                                                               Random& random) const {
+  std::vector<SimulatedGnssEpoch> epochs = geometry;
+  double bias = options_.clock.initial_bias, drift = options_.clock.initial_drift;
+  for (std::size_t k = 0; k < epochs.size(); ++k) {
     if (k > 0) {
-      const double dt = times[k] - times[k - 1];
+      const double dt = epochs[k].time - epochs[k - 1].time;
       if (!(dt > 0.0)) {
         throw DataError("pseudorange simulator: expected increasing epoch times (epoch " + std::to_string(k) +
-                        " at " + times[k].str() + " is not after " + times[k - 1].str() + ")");
+                        " at " + epochs[k].time.str() + " is not after " + epochs[k - 1].time.str() + ")");
       }
       // Exact discretisation of the two-state clock model; Cholesky factor of Q by hand.
       const double sb = options_.clock.bias_psd, sd = options_.clock.drift_psd;
@@ -111,9 +129,23 @@ std::vector<SimulatedGnssEpoch> PseudorangeSimulator::simulate(const std::vector
       bias += drift * dt + l11 * n1;
       drift += l21 * n1 + l22 * n2;
     }
-    epochs.push_back(simulate_epoch(times[k], r_e_receiver.col(static_cast<Eigen::Index>(k)), bias, drift, random));
+    // As simulate_epoch(): one normal per visible satellite, in PRN order.
+    SimulatedGnssEpoch& epoch = epochs[k];
+    epoch.receiver_clock_bias = bias;
+    epoch.receiver_clock_drift = drift;
+    for (SimulatedPseudorange& s : epoch.satellites) {
+      s.noise = options_.noise_sigma * random.normal();
+      s.pseudorange = s.geometric_range + bias - s.satellite.clock_correction + s.ionosphere_delay +
+                      s.troposphere_delay + s.noise;
+    }
   }
   return epochs;
+}
+
+std::vector<SimulatedGnssEpoch> PseudorangeSimulator::simulate(const std::vector<GpsTime>& times,
+                                                               const Eigen::Ref<const Eigen::Matrix3Xd>& r_e_receiver,
+                                                               Random& random) const {
+  return simulate(geometry(times, r_e_receiver), random);
 }
 
 }  // namespace estgraph::navigation

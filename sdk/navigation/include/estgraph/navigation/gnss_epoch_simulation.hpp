@@ -49,6 +49,25 @@ struct GnssEpochSimulationOptions {
 void simulate_gnss_epochs(DataSet& data, const SatelliteSource& satellites,
                           const GnssEpochSimulationOptions& options, Random& random);
 
+/// The deterministic part of simulate_gnss_epochs(): the epoch times t_0..t_T of a data set,
+/// their GPS times and true receiver positions (from "truth.trajectory") and the noise-free
+/// satellite geometry (PseudorangeSimulator::geometry: the mask, the light-time solution, the
+/// delays). It draws nothing, so the Monte Carlo runs of one scenario can share it.
+struct GnssEpochGeometry {
+  double initial_time = 0.0;               ///< data.initial_time, s
+  std::vector<double> times;               ///< t_0..t_T, s
+  std::vector<SimulatedGnssEpoch> epochs;  ///< geometry at t_0..t_T (clock and noise 0)
+};
+/// Throws as simulate_gnss_epochs().
+GnssEpochGeometry gnss_epoch_geometry(const DataSet& data, const SatelliteSource& satellites,
+                                      const GnssEpochSimulationOptions& options);
+/// simulate_gnss_epochs() on geometry computed beforehand for a data set with the same epochs
+/// and truth trajectory: the same draws, the same data bit for bit (simulate_gnss_epochs(data,
+/// satellites, options, random) is exactly this with gnss_epoch_geometry(data, …)). Throws
+/// DataError when `data`'s epoch times are not those of the geometry.
+void simulate_gnss_epochs(DataSet& data, const GnssEpochGeometry& geometry, const SatelliteSource& satellites,
+                          const GnssEpochSimulationOptions& options, Random& random);
+
 /// Name of the receiver-clock truth series.
 inline const char* const kTrueClockSeries = "truth.clock";
 

@@ -65,6 +65,13 @@ class GnssScenarioSimulator {
   /// simulates the pseudoranges of every epoch (simulate_gnss_epochs). Deterministic given
   /// `random`'s state; thread-safe (const, no shared mutable state).
   void apply(DataSet& data, Random& random) const;
+  /// The noise-free part of apply() for `data`'s epochs and truth trajectory
+  /// (gnss_epoch_geometry): compute it once per scenario, then apply(data, random, geometry)
+  /// per run.
+  GnssEpochGeometry geometry(const DataSet& data) const;
+  /// apply() with that geometry (of a data set with the same epochs and truth trajectory): the
+  /// same draws and the same data, bit for bit, without the light-time solutions.
+  void apply(DataSet& data, Random& random, const GnssEpochGeometry& geometry) const;
 
   const GnssScenario& scenario() const { return scenario_; }
   const SatelliteSource& satellites() const { return *satellites_; }

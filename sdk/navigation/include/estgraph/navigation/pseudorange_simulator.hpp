@@ -83,6 +83,17 @@ class PseudorangeSimulator {
                                            const Eigen::Ref<const Eigen::Matrix3Xd>& r_e_receiver,
                                            Random& random) const;
 
+  /// The noise-free part of simulate(): for every epoch, the satellites above the mask (ascending
+  /// PRN) with their geometry — light time, satellite at transmission, elevation, azimuth,
+  /// delays — and the receiver position; clock, noise and pseudorange left 0. It draws nothing
+  /// and depends only on the times, the positions, the source and the options, so one
+  /// computation serves every Monte Carlo run on the same trajectory. Throws as simulate().
+  std::vector<SimulatedGnssEpoch> geometry(const std::vector<GpsTime>& times,
+                                           const Eigen::Ref<const Eigen::Matrix3Xd>& r_e_receiver) const;
+  /// simulate() on geometry() computed beforehand: the same draws in the same order, the same
+  /// pseudoranges bit for bit (simulate(times, r, random) is exactly this).
+  std::vector<SimulatedGnssEpoch> simulate(const std::vector<SimulatedGnssEpoch>& geometry, Random& random) const;
+
   /// One epoch with a given receiver clock state (draws one normal per visible satellite).
   SimulatedGnssEpoch simulate_epoch(const GpsTime& time, const Eigen::Vector3d& r_e_receiver,
                                     double clock_bias, double clock_drift, Random& random) const;
