@@ -223,7 +223,10 @@ __attribute__((target("avx2"))) void kernel_avx2(const IntervalArguments& in) { 
 
 bool cpu_has_avx2() {
 #ifdef ESTGRAPH_DISCRETIZATION_AVX2
-  static const bool has = __builtin_cpu_supports("avx2");
+  static const bool has = [] {
+    __builtin_cpu_init();  // in case this runs before libgcc's own initialisation
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
   return has;
 #else
   return false;

@@ -33,7 +33,7 @@ namespace estgraph::navigation {
 /// half its cost: R Φ_i and R Γ_i are combinations of R F, R F², R F³ — three products with
 /// the sparse F (the error model has 42 non-zeros of 81, its δλ column is empty) — Γ_i only
 /// enters through the non-zeros of B, and Q is one product W Wᵀ of the stacked G_i S^{1/2}.
-/// Equal to the forward recursion to round-off (~1e-14 relative; measured in
+/// Equal to the forward recursion to round-off (3e-15 of each column; measured in
 /// tests/tight_ins_gps/test_navigation_kernels.cpp). The loops are plain C++ compiled twice,
 /// for the baseline instruction set and, on x86-64 CPUs that have it, for AVX2 (chosen at run
 /// time; about 1.6 times faster): the same operations in the same order — AVX2 without FMA —
