@@ -248,11 +248,20 @@ void CalibrationTableSink::consume(const std::vector<ChainResult>& inputs, const
     auto observability = r.tables.find("observability");
     if (observability != r.tables.end()) {
       const Table& table = observability->second;
+      // The phase names (trajectory segment types) when the data set lists them.
+      std::vector<std::string> phase_names;
+      if (chain.data != nullptr) {
+        auto types = chain.data->attributes.find("trajectory.segment_types");
+        if (types != chain.data->attributes.end() && types->second.kind() == Value::Kind::List)
+          for (const Value& v : types->second.as_list()) phase_names.push_back(v.as_string());
+      }
+      const bool named = static_cast<Eigen::Index>(phase_names.size()) == table.rows();
       std::ostringstream o;
       for (std::size_t c = 0; c < table.columns.size(); ++c) o << (c ? "," : "") << table.columns[c];
-      o << "\n";
+      o << (named ? ",segment\n" : "\n");
       for (Eigen::Index row = 0; row < table.rows(); ++row) {
         for (Eigen::Index c = 0; c < table.data.cols(); ++c) o << (c ? "," : "") << number(table.data(row, c));
+        if (named) o << "," << phase_names[static_cast<std::size_t>(row)];
         o << "\n";
       }
       write_file(context.output_directory / (chain.node + "_observability.csv"), o.str());

@@ -274,6 +274,19 @@ DataSetPtr InsGnssSimulatorSource::generate(const RunContext& context) {
   a["epoch.rate_hz"] = Value::real(scenario_.epoch_rate_hz);
   a["scenario.file"] = Value::string(scenario_.file.string());
   a["scenario.name"] = Value::string(scenario_.name);
+  // The trajectory's phases, for per-segment tables (e.g. the learners' observability table).
+  {
+    Eigen::VectorXd ends(static_cast<Eigen::Index>(scenario_.segments.size()));
+    Value::List types;
+    double end = scenario_.start.time;
+    for (std::size_t k = 0; k < scenario_.segments.size(); ++k) {
+      end += scenario_.segments[k].duration;
+      ends(static_cast<Eigen::Index>(k)) = end;
+      types.push_back(Value::string(nav::segment_type_name(scenario_.segments[k].type)));
+    }
+    a["trajectory.segment_end_times"] = Value::from_vector(ends);
+    a["trajectory.segment_types"] = Value::list(std::move(types));
+  }
   nav::ins_data::write_initial_state(*data, t.initial);
 
   // Measurement epochs 1..T at the epoch rate; without a gnss: section they stay empty.
