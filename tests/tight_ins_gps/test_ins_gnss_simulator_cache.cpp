@@ -143,9 +143,11 @@ bool same_value(const Value& a, const Value& b) {
   return false;
 }
 
-// Every field, bit for bit (the auxiliary columns hold NaNs: compared as bits).
+// Every field, bit for bit (the auxiliary columns hold NaNs: compared as bits). Against the
+// uncached reference (`b_is_reference`), attributes the source writes beyond the reference's are
+// not compared (the reference reproduces the data, not every later annotation).
 void expect_same_data(const DataSet& a, const DataSet& b, const std::string& label,
-                      const std::set<std::string>& skip_attributes = {}) {
+                      const std::set<std::string>& skip_attributes = {}, bool b_is_reference = false) {
   EXPECT_EQ(a.name, b.name) << label;
   EXPECT_EQ(a.initial_time, b.initial_time) << label;
   ASSERT_EQ(a.series.size(), b.series.size()) << label;
@@ -165,11 +167,11 @@ void expect_same_data(const DataSet& a, const DataSet& b, const std::string& lab
   }
   ASSERT_TRUE(a.true_parameters && b.true_parameters);
   EXPECT_TRUE(same_bits(*a.true_parameters, *b.true_parameters)) << label;
-  ASSERT_EQ(a.attributes.size(), b.attributes.size()) << label;
-  for (const auto& [name, value] : a.attributes) {
+  if (!b_is_reference) ASSERT_EQ(a.attributes.size(), b.attributes.size()) << label;
+  for (const auto& [name, value] : b.attributes) {
     if (skip_attributes.count(name)) continue;
-    ASSERT_TRUE(b.attributes.count(name)) << label << ": attribute " << name;
-    EXPECT_TRUE(same_value(value, b.attributes.at(name))) << label << ": attribute " << name;
+    ASSERT_TRUE(a.attributes.count(name)) << label << ": attribute " << name;
+    EXPECT_TRUE(same_value(a.attributes.at(name), value)) << label << ": attribute " << name;
   }
 }
 
@@ -186,8 +188,8 @@ TEST(InsGnssSimulatorCache, InstancesShareOneDeterministicPartAndGiveTheUncached
   ASSERT_TRUE(first->truth()->gnss.has_value());
   EXPECT_EQ(first->truth()->gnss->epochs.size(), 511u);
   // Each run's data are those of the uncached computation, bit for bit.
-  expect_same_data(*a, *uncached(first->scenario(), 11), "seed 11");
-  expect_same_data(*b, *uncached(second->scenario(), 12), "seed 12");
+  expect_same_data(*a, *uncached(first->scenario(), 11), "seed 11", {}, true);
+  expect_same_data(*b, *uncached(second->scenario(), 12), "seed 12", {}, true);
   // A later instance (the host's next Monte Carlo run) builds nothing.
   const std::size_t after = InsGnssSimulatorSource::truths_built();
   auto third = make_source(kScenario);
@@ -204,7 +206,7 @@ TEST(InsGnssSimulatorCache, ParametersThatChangeTheDeterministicPartDoNotHitTheC
   const DataSetPtr a = generate(*base, 5), b = generate(*biased, 5);
   EXPECT_TRUE(same_bits(a->series.at("imu.true").data, b->series.at("imu.true").data));
   EXPECT_FALSE(same_bits(a->series.at("imu").data, b->series.at("imu").data));
-  expect_same_data(*b, *uncached(biased->scenario(), 5), "accelerometer_bias 0.2");
+  expect_same_data(*b, *uncached(biased->scenario(), 5), "accelerometer_bias 0.2", {}, true);
   // The IMU rate and kind change the truth: other entries.
   auto slower = make_source(kScenario, {{"imu_rate_hz", Value::real(50.0)}});
   EXPECT_NE(slower->truth().get(), shared.get());
@@ -212,7 +214,7 @@ TEST(InsGnssSimulatorCache, ParametersThatChangeTheDeterministicPartDoNotHitTheC
   auto increments = make_source(kScenario, {{"imu_kind", Value::string("increments")}});
   EXPECT_NE(increments->truth().get(), shared.get());
   EXPECT_NE(increments->truth().get(), slower->truth().get());
-  expect_same_data(*generate(*increments, 5), *uncached(increments->scenario(), 5), "increments");
+  expect_same_data(*generate(*increments, 5), *uncached(increments->scenario(), 5), "increments", {}, true);
 }
 
 TEST(InsGnssSimulatorCache, AChangedScenarioFileIsANewEntry) {
