@@ -241,7 +241,14 @@ TEST(TightInsGpsRelinearization, BadInputGivesClearErrors) {
   const Snapshot before = snapshot(*model);
   Eigen::VectorXd absurd = Eigen::VectorXd::Zero(6);
   absurd(0) = 1e300;
-  EXPECT_THROW(model->relinearize(absurd), estgraph::NumericalError);
+  try {
+    model->relinearize(absurd);
+    ADD_FAILURE() << "an INS driven off the Earth must fail";
+  } catch (const estgraph::NumericalError& e) {
+    std::printf("relinearize(1e300, 0, ...): %s\n", e.what());
+    EXPECT_NE(std::string(e.what()).find("node 'model'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("strapdown mechanization"), std::string::npos) << e.what();
+  }
   EXPECT_TRUE(model->linearization_point() == true_theta());
   expect_identical(snapshot(*model), before, "after a failed relinearize");
 }

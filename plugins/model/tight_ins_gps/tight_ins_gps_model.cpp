@@ -246,8 +246,19 @@ void TightInsGpsModel::relinearize(const Eigen::VectorXd& theta_reference) {
   // mechanise() and the discretiser write only work buffers; the per-epoch matrices change
   // once both have succeeded, so a failure (e.g. NumericalError from an INS driven off the
   // Earth by an absurd Theta_ref) leaves the previous linearisation in place.
-  mechanise(theta_reference);
-  discretise(theta_reference);
+  auto at = [&] {
+    std::ostringstream message;
+    message << prefix() << "at Theta_ref = [" << theta_reference.transpose() << "]: ";
+    return message.str();
+  };
+  try {
+    mechanise(theta_reference);
+    discretise(theta_reference);
+  } catch (const NumericalError& e) {
+    throw NumericalError(at() + e.what() + " (the previous linearisation is kept)");
+  } catch (const DataError& e) {
+    throw DataError(at() + e.what() + " (the previous linearisation is kept)");
+  }
   truth();
   linearization_point_ = theta_reference;
   update_offsets();
