@@ -2,6 +2,8 @@
 // one clear message (file:line:column, or the plugin and both versions); good inputs exit 0;
 // campaigns are byte-identical with 1 and 2 threads.
 #include <gtest/gtest.h>
+
+#include "estgraph/version.hpp"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -52,6 +54,9 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
+// The host's SDK ABI version, as the messages print it.
+const std::string kAbi = std::to_string(ESTGRAPH_SDK_ABI_VERSION);
+
 #define EXPECT_OUTPUT(result, pattern) \
   EXPECT_TRUE(std::regex_search((result).output, std::regex(pattern))) << "pattern: " << (pattern) << "\noutput:\n" << (result).output
 
@@ -101,7 +106,7 @@ TEST(Cli, PluginsListsNameKindVersionDescriptionLibrary) {
   // A refused library is shown with its reason.
   const CliResult refused = estgraph("plugins " + good() + " --plugin-path " + quote((kPlugins / "bad-abi").string()));
   EXPECT_EQ(refused.exit_code, 0);
-  EXPECT_OUTPUT(refused, "refused: plugin /\\S+/filter_bad_abi\\.so \\(filter\\.bad_abi\\): SDK ABI version 999, host 1");
+  EXPECT_OUTPUT(refused, "refused: plugin /\\S+/filter_bad_abi\\.so \\(filter\\.bad_abi\\): SDK ABI version 999, host " + kAbi);
 }
 
 TEST(Cli, DescribePrintsTheSchema) {
@@ -109,7 +114,7 @@ TEST(Cli, DescribePrintsTheSchema) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_OUTPUT(r, "^filter\\.toy_kalman 0\\.3\\.1 \\(filter\\)\n");
   EXPECT_OUTPUT(r, "covariance_update: choice \\(one of joseph, standard\\), default \"joseph\"\n +Form of the covariance update");
-  EXPECT_OUTPUT(r, "built with: SDK ABI 1");
+  EXPECT_OUTPUT(r, "built with: SDK ABI " + kAbi);
   r = estgraph("describe source.toy_random " + good());
   EXPECT_OUTPUT(r, "epochs: integer in \\[1, 1e\\+06\\], default 50");
   r = estgraph("describe filter.toy_kalmen " + good());
@@ -207,7 +212,8 @@ TEST(Cli, UnknownTopLevelAndExperimentKeys) {
 TEST(Cli, WrongAbiNamesThePluginAndBothVersions) {
   const std::string pattern =
       "^bad_abi\\.yaml:6:20: error: node 'kf': plugin 'filter\\.bad_abi' was found but refused: plugin "
-      "/\\S+/bad-abi/filter_bad_abi\\.so \\(filter\\.bad_abi\\): SDK ABI version 999, host 1 — rebuild the plugin";
+      "/\\S+/bad-abi/filter_bad_abi\\.so \\(filter\\.bad_abi\\): SDK ABI version 999, host " + kAbi +
+      " — rebuild the plugin";
   expect_invalid("bad_abi.yaml", pattern, good() + " --plugin-path " + quote((kPlugins / "bad-abi").string()));
   // Found through the environment variable instead.
   const CliResult r = estgraph("run bad_abi.yaml " + out("abi_env"),
