@@ -93,7 +93,6 @@ void UnscentedKalmanFilter::prepare(const Model& model, int max_measurements) {
   sigma_.resize(n, N);
   measured_.resize(max_measurements, N);
   cross_.resize(n, max_measurements);
-  whitened_cross_.resize(max_measurements, n);
   whitened_innovation_.resize(max_measurements);
   predicted_measurement_.resize(max_measurements);
   state_lower_.resize(n, n);
@@ -262,20 +261,21 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
     auto L_S = innovation_lower_.topLeftCorner(m, m);
     factor_covariance(S, L_S, "innovation covariance S_t", t, {nullptr, 0, &R});
     // Square-root form of eqs. (15)–(16): W = L_S⁻¹ P_XYᵀ, e = L_S⁻¹ ν,
-    // x = x⁻ + Wᵀ e, P = P⁻ − Wᵀ W (exactly symmetric).
-    auto W = whitened_cross_.topRows(m);
-    W = P_xy.transpose();
-    L_S.triangularView<Eigen::Lower>().solveInPlace(W);
+    // x = x⁻ + Wᵀ e, P = P⁻ − Wᵀ W (exactly symmetric). Wᵀ = P_XY L_S⁻ᵀ is solved in place
+    // of P_XY (n x m, no transpose), with the small-matrix kernels of covariance.hpp (Eigen's
+    // blocked solves and GEMM spend their time packing at these sizes).
+    auto W_transpose = P_xy;
+    estimation::solve_lower_transpose_right_in_place(L_S, W_transpose);
     auto e = whitened_innovation_.head(m);
     e = innovation;
-    L_S.triangularView<Eigen::Lower>().solveInPlace(e);
-    x = x_predicted;
-    x.noalias() += W.transpose() * e;
-    P = P_predicted;
-    P.noalias() -= W.transpose() * W;
+    estimation::solve_lower_in_place(L_S, e);
+    estimation::multiply(W_transpose, e, x);
+    x += x_predicted;
+    estimation::multiply_transposed_lower(W_transpose, W_transpose, P);  // Wᵀ W, lower
+    P.triangularView<Eigen::Lower>() = P_predicted - P;
     estimation::mirror_lower_triangle(P);
     last_update = t;
-    const double log_determinant = 2.0 * L_S.diagonal().array().log().sum();
+    const double log_determinant = estimation::cholesky_log_determinant(L_S);
     result.log_likelihood +=
         estimation::gaussian_log_density_from_whitened(m, log_determinant, e.squaredNorm());
   }

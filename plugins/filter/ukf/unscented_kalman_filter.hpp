@@ -88,8 +88,7 @@ class UnscentedKalmanFilter final : public Filter {
   Eigen::MatrixXd difference_;       ///< m_max x n, δ₊ − δ₋ of the measurement points
   Eigen::MatrixXd sigma_;            ///< n x N, redrawn points for the update
   Eigen::MatrixXd measured_;         ///< m_max x N
-  Eigen::MatrixXd cross_;            ///< n x m_max, P_XY
-  Eigen::MatrixXd whitened_cross_;   ///< m_max x n, W = L_S⁻¹ P_XYᵀ
+  Eigen::MatrixXd cross_;            ///< n x m_max, P_XY, then Wᵀ = P_XY L_S⁻ᵀ in place
   Eigen::VectorXd whitened_innovation_;  ///< m_max
   Eigen::VectorXd predicted_measurement_;  ///< m_max
   Eigen::VectorXd theta_;

@@ -58,7 +58,6 @@ void RauchTungStriebelBackwardPass::prepare(const FilterResult& filtered, Smooth
   size_entries(result.lag_one_covariance, count, n);
   size_entries(result.gain, count, n);
   lower_.resize(n, n);
-  gain_transpose_.resize(n, n);
   covariance_step_.resize(n, n);
   product_.resize(n, n);
   mean_step_.resize(n);
@@ -82,28 +81,30 @@ void RauchTungStriebelBackwardPass::step(const FilterResult& filtered, int t,
                          " of the filter result has the wrong state dimension (expected " +
                          std::to_string(n) + ")");
   factor_lower_cholesky(P_predicted, lower_, "predicted covariance P_{t|t-1}", t + 1);
-  // J_tᵀ = P_{t+1|t}⁻¹ C_{t+1}ᵀ by two triangular solves, eq. (18) in the general form.
-  gain_transpose_ = C.transpose();
-  lower_.triangularView<Eigen::Lower>().solveInPlace(gain_transpose_);
-  lower_.transpose().triangularView<Eigen::Upper>().solveInPlace(gain_transpose_);
+  // The small-matrix kernels of covariance.hpp: at n ≈ 10 Eigen's blocked triangular solves
+  // and GEMM spend their time packing. J_t = C_{t+1} P_{t+1|t}⁻¹ = (C L⁻ᵀ) L⁻¹ by two
+  // triangular solves from the right, eq. (18) in the general form.
   Eigen::MatrixXd& J = result.gain[now];
-  J = gain_transpose_.transpose();
+  J = C;
+  solve_lower_transpose_right_in_place(lower_, J);
+  solve_lower_right_in_place(lower_, J);
 
   // x_{t|T}, eq. (17).
   mean_step_ = result.smoothed_mean[next] - *prediction.mean;
-  result.smoothed_mean[now] = filtered.filtered_mean[now];
-  result.smoothed_mean[now].noalias() += J * mean_step_;
+  Eigen::VectorXd& x_smoothed = result.smoothed_mean[now];
+  multiply(J, mean_step_, x_smoothed);
+  x_smoothed += filtered.filtered_mean[now];
 
-  // P_{t|T} = P_{t|t} + J (P_{t+1|T} − P_{t+1|t}) Jᵀ, mirrored from the lower triangle.
+  // P_{t|T} = P_{t|t} + J (P_{t+1|T} − P_{t+1|t}) Jᵀ, its lower triangle mirrored.
   covariance_step_ = result.smoothed_covariance[next] - P_predicted;
-  product_.noalias() = J * covariance_step_;
+  multiply(J, covariance_step_, product_);
   Eigen::MatrixXd& P_smoothed = result.smoothed_covariance[now];
-  P_smoothed = filtered.filtered_covariance[now];
-  P_smoothed.noalias() += product_ * gain_transpose_;
+  multiply_transposed_lower(product_, J, P_smoothed);
+  P_smoothed.triangularView<Eigen::Lower>() += filtered.filtered_covariance[now];
   mirror_lower_triangle(P_smoothed);
 
   // Lag-one covariance Cov(x_{t+1}, x_t | y_{1:T}) = P_{t+1|T} J_tᵀ.
-  result.lag_one_covariance[next].noalias() = result.smoothed_covariance[next] * gain_transpose_;
+  multiply_transposed(result.smoothed_covariance[next], J, result.lag_one_covariance[next]);
 }
 
 }  // namespace estgraph::estimation

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "estgraph/error.hpp"
+#include "estgraph/estimation/covariance.hpp"
 #include "estgraph/estimation/unscented_transform.hpp"
 
 namespace estgraph::estimation {
@@ -13,7 +14,6 @@ void UnscentedPrediction::resize(const SigmaPointSet& set) {
   const int N = set.point_count();
   sigma_.resize(n, N);
   propagated_.resize(n, N);
-  product_.resize(n, n);
   difference_.resize(n, n);
 }
 
@@ -39,16 +39,20 @@ void UnscentedPrediction::predict_linear(const Model& model, const LinearDynamic
                                          Eigen::Ref<Eigen::MatrixXd> P_predicted,
                                          Eigen::Ref<Eigen::MatrixXd> cross) {
   const Eigen::MatrixXd& A = dynamics.transition_matrix(t);
+  // The small-matrix kernels of covariance.hpp (plain loops; Eigen's GEMM packs at n ≈ 10).
   // eq. (1): x_t = A_t x_{t-1} + u_t − C_t Θ.
-  x_predicted.noalias() = A * x;
+  multiply(A, x, x_predicted);
   x_predicted += dynamics.known_input(t);
-  if (theta.size() > 0) x_predicted.noalias() -= dynamics.parameter_matrix(t) * theta;
-  // P⁻ = (A P) Aᵀ + Q, mirrored from the lower triangle; C = P Aᵀ = (A P)ᵀ.
-  product_.noalias() = A * P;
-  P_predicted.noalias() = product_ * A.transpose();
+  if (theta.size() > 0) {
+    auto C_theta = difference_.col(0);  // workspace (difference_ is n x n)
+    multiply(dynamics.parameter_matrix(t), theta, C_theta);
+    x_predicted -= C_theta;
+  }
+  // C = P Aᵀ, then P⁻ = A C + Q (A P Aᵀ, its lower triangle mirrored): no transpose.
+  multiply_transposed(P, A, cross);
+  multiply_lower(A, cross, P_predicted);
   mirror_lower_triangle(P_predicted);
   P_predicted += model.process_noise(t);
-  cross = product_.transpose();
 }
 
 void check_linear_dynamics(const Model& model, const LinearDynamics& dynamics, int t,

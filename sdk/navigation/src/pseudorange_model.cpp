@@ -8,12 +8,11 @@
 
 namespace estgraph::navigation {
 
-double predicted_pseudorange(const Eigen::Vector3d& r_e_receiver, double receiver_clock_bias,
-                             const Eigen::Vector3d& r_e_satellite, double satellite_clock_correction,
-                             double atmospheric_delay) {
-  return geometric_range(r_e_satellite, r_e_receiver) + receiver_clock_bias -
-         satellite_clock_correction + atmospheric_delay;
-}
+// predicted_pseudorange() is inline (header); taking its address here keeps the library's
+// exported symbol of earlier versions for code built against them.
+[[gnu::used]] double (*const predicted_pseudorange_symbol)(const Eigen::Vector3d&, double,
+                                                           const Eigen::Vector3d&, double,
+                                                           double) = &predicted_pseudorange;
 
 Eigen::Vector3d predicted_pseudorange_gradient(const Eigen::Vector3d& r_e_receiver,
                                                const Eigen::Vector3d& r_e_satellite) {

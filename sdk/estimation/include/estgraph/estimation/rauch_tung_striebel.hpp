@@ -57,7 +57,7 @@ class RauchTungStriebelBackwardPass {
   void step(const FilterResult& filtered, int t, const PredictionView& next, SmootherResult& result);
 
   Eigen::MatrixXd lower_;            ///< n x n, Cholesky factor of P_{t+1|t}
-  Eigen::MatrixXd gain_transpose_;   ///< n x n, J_tᵀ = P_{t+1|t}⁻¹ C_{t+1}ᵀ
+  Eigen::MatrixXd gain_transpose_;   ///< unused (the gain is solved in place); kept for the layout
   Eigen::MatrixXd covariance_step_;  ///< n x n, P_{t+1|T} − P_{t+1|t}
   Eigen::MatrixXd product_;          ///< n x n, J_t (P_{t+1|T} − P_{t+1|t})
   Eigen::VectorXd mean_step_;        ///< n

@@ -50,7 +50,7 @@ class UnscentedPrediction {
   SigmaPointSet set_;
   Eigen::MatrixXd sigma_;       ///< n x N
   Eigen::MatrixXd propagated_;  ///< n x N
-  Eigen::MatrixXd product_;     ///< n x n
+  Eigen::MatrixXd product_;     ///< n x n (unused since the linear prediction needs no A P; kept for the layout)
   Eigen::MatrixXd difference_;  ///< n x n, δ₊ − δ₋
 };
 

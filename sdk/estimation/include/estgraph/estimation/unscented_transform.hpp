@@ -53,11 +53,20 @@ inline void unscented_covariance(const SigmaPointSet& set,
                                  Eigen::Ref<Eigen::MatrixXd> covariance) {
   const int offset = set.first_offset_column();
   const Eigen::Index pairs = deviations.cols() - offset;
-  covariance.noalias() = set.point_weight() * deviations.rightCols(pairs) *
-                         deviations.rightCols(pairs).transpose();
-  if (set.has_center_point())
-    covariance.noalias() +=
-        set.center_covariance_weight() * deviations.col(0) * deviations.col(0).transpose();
+  const Eigen::Index d = covariance.rows();
+  // Lower triangle only (the small-matrix kernel of covariance.hpp), then mirrored.
+  const auto points = deviations.rightCols(pairs);
+  multiply_transposed_lower(points, points, covariance);
+  const double w = set.point_weight(), w0 = set.center_covariance_weight();
+  for (Eigen::Index j = 0; j < d; ++j) {
+    if (set.has_center_point()) {
+      const double center_j = w0 * deviations(j, 0);
+      for (Eigen::Index i = j; i < d; ++i)
+        covariance(i, j) = w * covariance(i, j) + center_j * deviations(i, 0);
+    } else {
+      for (Eigen::Index i = j; i < d; ++i) covariance(i, j) *= w;
+    }
+  }
   mirror_lower_triangle(covariance);
 }
 
@@ -89,7 +98,8 @@ inline void unscented_cross_covariance_from_factor(
   const int n = set.state_dimension();
   const int offset = set.first_offset_column();
   difference = deviations.middleCols(offset, n) - deviations.middleCols(offset + n, n);
-  cross.noalias() = (set.point_weight() * set.scale()) * lower_factor * difference.transpose();
+  multiply_transposed(lower_factor, difference, cross);  // L (δ₊ − δ₋)ᵀ (covariance.hpp)
+  cross *= set.point_weight() * set.scale();
 }
 
 }  // namespace estgraph::estimation

@@ -14,12 +14,23 @@
 
 #include <Eigen/Core>
 
+#include "estgraph/navigation/gps_constants.hpp"
+
 namespace estgraph::navigation {
 
-/// Predicted pseudorange, m.
-double predicted_pseudorange(const Eigen::Vector3d& r_e_receiver, double receiver_clock_bias,
-                             const Eigen::Vector3d& r_e_satellite, double satellite_clock_correction,
-                             double atmospheric_delay = 0.0);
+/// Predicted pseudorange, m. Inline: a filter evaluates it for every satellite and sigma point
+/// of an epoch (pseudorange_measurement.hpp), where a call per pair costs more than the
+/// arithmetic. The geometric range is geometric_range() of signal_transmission.hpp, written
+/// out with the same operations in the same order (so the same value bit for bit).
+inline double predicted_pseudorange(const Eigen::Vector3d& r_e_receiver, double receiver_clock_bias,
+                                    const Eigen::Vector3d& r_e_satellite,
+                                    double satellite_clock_correction, double atmospheric_delay = 0.0) {
+  const double range = (r_e_satellite - r_e_receiver).norm() +
+                       gps::earth_rotation_rate *
+                           (r_e_satellite.x() * r_e_receiver.y() - r_e_satellite.y() * r_e_receiver.x()) /
+                           gps::speed_of_light;
+  return range + receiver_clock_bias - satellite_clock_correction + atmospheric_delay;
+}
 
 /// ∂P/∂r_e_receiver (the negative unit line of sight plus the Sagnac term's derivative); the
 /// derivative with respect to the clock bias is 1.
