@@ -324,13 +324,8 @@ void ExpectationMaximizationLearner::run(Model& model, Filter& filter, Smoother*
       pass.accept(accepted_ll, k + 1);
       recorder.iteration(theta);
       recorder.progress(context, max_iterations, "squarem");
-      if (change < controls_.parameter_tolerance) {
-        why << "relative change of theta " << change << " < " << controls_.parameter_tolerance;
-        converged = true;
-        break;
-      }
-      if (controls_.log_likelihood_tolerance > 0.0 && std::abs(change_ll) < controls_.log_likelihood_tolerance) {
-        why << "change of log p(Y|theta) " << change_ll << " < " << controls_.log_likelihood_tolerance;
+      if (std::string reason; controls_.stop(change, change_ll, reason)) {
+        why << reason;
         converged = true;
         break;
       }

@@ -215,13 +215,8 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
       converged = true;
       break;
     }
-    if (controls_.parameter_tolerance > 0.0 && change < controls_.parameter_tolerance) {
-      why << "relative change of theta " << change << " < " << controls_.parameter_tolerance;
-      converged = true;
-      break;
-    }
-    if (controls_.log_likelihood_tolerance > 0.0 && std::abs(change_ll) < controls_.log_likelihood_tolerance) {
-      why << "change of log p(Y|theta) " << change_ll << " < " << controls_.log_likelihood_tolerance;
+    if (std::string reason; controls_.stop(change, change_ll, reason)) {
+      why << reason;
       converged = true;
       break;
     }

@@ -58,6 +58,21 @@ Eigen::VectorXd LearnerControls::start(const Model& model, const std::string& la
   return theta;
 }
 
+bool LearnerControls::stop(double change, double change_ll, std::string& reason) const {
+  char buffer[160];
+  if (parameter_tolerance > 0.0 && change < parameter_tolerance) {
+    std::snprintf(buffer, sizeof buffer, "relative change of theta %.3g < %.3g", change, parameter_tolerance);
+    reason = buffer;
+    return true;
+  }
+  if (log_likelihood_tolerance > 0.0 && std::abs(change_ll) < log_likelihood_tolerance) {
+    std::snprintf(buffer, sizeof buffer, "change of log p(Y|theta) %.3g < %.3g", change_ll, log_likelihood_tolerance);
+    reason = buffer;
+    return true;
+  }
+  return false;
+}
+
 Relinearization* LearnerControls::relinearization(Model& model, const std::string& label) const {
   Relinearization* relinearization = model.relinearization();
   if (relinearize_every > 0 && relinearization == nullptr)

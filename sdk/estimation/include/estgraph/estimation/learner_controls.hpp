@@ -46,6 +46,10 @@ struct LearnerControls {
   /// The model's Relinearization (null when the model has none); CapabilityError naming the
   /// learner when relinearize_every > 0 and the model cannot relinearise.
   Relinearization* relinearization(Model& model, const std::string& learner_label) const;
+  /// The shared stopping tests after an iteration: the relative change of Θ below
+  /// parameter_tolerance, or the change of log p(Y|Θ) below log_likelihood_tolerance (each
+  /// only when its tolerance is > 0). Returns true and writes why to `reason`.
+  bool stop(double relative_change_of_theta, double change_of_log_likelihood, std::string& reason) const;
   /// Whether to relinearise before iteration k (k = 0 relinearises only when the model's
   /// linearisation point differs from Θ).
   bool relinearize_before(int iteration) const {
