@@ -11,4 +11,4 @@ target_link_libraries(bench_tight_ins_gps PRIVATE estgraph_navigation estgraph_f
 target_compile_definitions(bench_tight_ins_gps PRIVATE
   ESTGRAPH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs"
   ESTGRAPH_BUILD_PLUGIN_DIR="${ESTGRAPH_BUILD_PLUGIN_DIR}")
-add_dependencies(bench_tight_ins_gps source_ins_gnss_simulator filter_ukf filter_ekf smoother_urts)
+add_dependencies(bench_tight_ins_gps source_ins_gnss_simulator filter_ukf filter_ekf smoother_urts smoother_rts)
