@@ -161,21 +161,25 @@ void BM_UkfPass(benchmark::State& state) {
 }
 BENCHMARK(BM_UkfPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
-void BM_UkfUrtsPass(benchmark::State& state) {
+// One E-step: a filter pass and a smoother pass on its result.
+void EStep(benchmark::State& state, const std::string& filter, const std::string& smoother,
+           const std::map<std::string, Value>& smoother_parameters = {}) {
   auto model = bound_model();
-  const auto ukf = testing::create_filter("filter.ukf");
-  const auto urts = testing::create_smoother("smoother.urts");
+  const auto f = testing::create_filter(filter);
+  const auto s = testing::create_smoother(smoother, smoother_parameters);
   FilterResult filtered;
   SmootherResult smoothed;
   const RunContext c = context();
-  ukf->run(*model, c, filtered);
-  urts->run(*model, filtered, c, smoothed);
+  f->run(*model, c, filtered);  // sizes the workspaces once, as in an EM loop
+  s->run(*model, filtered, c, smoothed);
   for (auto _ : state) {
-    ukf->run(*model, c, filtered);
-    urts->run(*model, filtered, c, smoothed);
+    f->run(*model, c, filtered);
+    s->run(*model, filtered, c, smoothed);
     benchmark::DoNotOptimize(smoothed.smoothed_mean[0].data());
   }
 }
+
+void BM_UkfUrtsPass(benchmark::State& state) { EStep(state, "filter.ukf", "smoother.urts"); }
 BENCHMARK(BM_UkfUrtsPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
 void BM_EkfPass(benchmark::State& state) {
@@ -214,38 +218,11 @@ void BM_UrtsFromFilterPass(benchmark::State& state) {
 BENCHMARK(BM_UrtsFromFilterPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
 void BM_UkfUrtsFromFilterPass(benchmark::State& state) {
-  auto model = bound_model();
-  const auto ukf = testing::create_filter("filter.ukf");
-  const auto urts =
-      testing::create_smoother("smoother.urts", {{"prediction", Value::string("from_filter")}});
-  FilterResult filtered;
-  SmootherResult smoothed;
-  const RunContext c = context();
-  ukf->run(*model, c, filtered);
-  urts->run(*model, filtered, c, smoothed);
-  for (auto _ : state) {
-    ukf->run(*model, c, filtered);
-    urts->run(*model, filtered, c, smoothed);
-    benchmark::DoNotOptimize(smoothed.smoothed_mean[0].data());
-  }
+  EStep(state, "filter.ukf", "smoother.urts", {{"prediction", Value::string("from_filter")}});
 }
 BENCHMARK(BM_UkfUrtsFromFilterPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
-void BM_EkfRtsPass(benchmark::State& state) {
-  auto model = bound_model();
-  const auto ekf = testing::create_filter("filter.ekf");
-  const auto rts = testing::create_smoother("smoother.rts");
-  FilterResult filtered;
-  SmootherResult smoothed;
-  const RunContext c = context();
-  ekf->run(*model, c, filtered);
-  rts->run(*model, filtered, c, smoothed);
-  for (auto _ : state) {
-    ekf->run(*model, c, filtered);
-    rts->run(*model, filtered, c, smoothed);
-    benchmark::DoNotOptimize(smoothed.smoothed_mean[0].data());
-  }
-}
+void BM_EkfRtsPass(benchmark::State& state) { EStep(state, "filter.ekf", "smoother.rts"); }
 BENCHMARK(BM_EkfRtsPass)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
 void BM_Measure23(benchmark::State& state) {
