@@ -3,6 +3,8 @@
 // missing capabilities; NaN in the data; inconsistent sizes; undefined sigma-point rules.
 #include <gtest/gtest.h>
 
+#include "../support/exception_message.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include "../../plugins/filter/ekf/extended_kalman_filter.hpp"
@@ -84,17 +86,7 @@ class BreakableModel final : public estgraph::Model {
   mutable Eigen::VectorXd y_;
 };
 
-template <class Exception, class Call>
-std::string message_of(Call&& call) {
-  try {
-    call();
-  } catch (const Exception& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("wrong exception type: ") + e.what();
-  }
-  return "no exception";
-}
+using test_support::message_of;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;

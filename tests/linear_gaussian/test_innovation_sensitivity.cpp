@@ -12,6 +12,8 @@
 // finite differences, 1e-13 against the stacked Gaussian; asserted 1e-10, the issue asks 1e-6).
 #include <gtest/gtest.h>
 
+#include "../support/exception_message.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <cstdio>
@@ -224,17 +226,7 @@ class WithoutLinearDynamics final : public estgraph::Model {
   const estgraph::Model& inner_;
 };
 
-template <class Error, class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  } catch (const std::exception& other) {
-    return std::string("wrong exception type: ") + other.what();
-  }
-  return "no exception";
-}
+using test_support::message_of;
 
 }  // namespace
 

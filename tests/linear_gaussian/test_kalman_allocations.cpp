@@ -12,15 +12,10 @@
 #include "estgraph/estimation/innovation_sensitivity.hpp"
 #include "linear_gaussian_fixture.hpp"
 
-extern "C" void* __libc_malloc(size_t size);
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
-extern "C" void* malloc(size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
-  return __libc_malloc(size);
-}
+#include "../support/allocation_counter.hpp"
+
+using allocation_counter::allocations;
+using allocation_counter::counting;
 
 namespace {
 

@@ -5,6 +5,8 @@
 // step), untouched parameters, and bad input.
 #include <gtest/gtest.h>
 
+#include "../support/exception_message.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -22,17 +24,7 @@ namespace {
 
 const std::vector<std::string> kNames = {"b_a_x[m/s^2]", "b_g_y[rad/s]", "b_g_z[rad/s]"};
 
-template <class Error, class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  } catch (const std::exception& other) {
-    return std::string("wrong exception type: ") + other.what();
-  }
-  return "no exception";
-}
+using test_support::message_of;
 
 /// An SPD information whose parameters differ by orders of magnitude in scale.
 Eigen::MatrixXd badly_scaled_information() {
