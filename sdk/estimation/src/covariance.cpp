@@ -1,5 +1,7 @@
 #include "estgraph/estimation/covariance.hpp"
 
+#include "estgraph/cpu_features.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -308,8 +310,7 @@ constexpr KernelTable kAvx2 = avx2_table(std::make_integer_sequence<int, kMaxFix
 
 bool cpu_has_avx2() {
 #ifdef ESTGRAPH_SMALL_KERNELS_AVX2
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
+  return cpu_supports_avx2();
 #else
   return false;
 #endif

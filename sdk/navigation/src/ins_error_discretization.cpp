@@ -1,6 +1,8 @@
 // Discretisation of the INS error model over aiding intervals (see the header).
 #include "estgraph/navigation/ins_error_discretization.hpp"
 
+#include "estgraph/cpu_features.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <sstream>
@@ -223,11 +225,7 @@ __attribute__((target("avx2"))) void kernel_avx2(const IntervalArguments& in) { 
 
 bool cpu_has_avx2() {
 #ifdef ESTGRAPH_DISCRETIZATION_AVX2
-  static const bool has = [] {
-    __builtin_cpu_init();  // in case this runs before libgcc's own initialisation
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return has;
+  return cpu_supports_avx2();
 #else
   return false;
 #endif
