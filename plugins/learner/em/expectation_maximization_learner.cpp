@@ -23,9 +23,6 @@ bool matches(const std::string& prefix, const std::string& name) {
   return bare.size() == prefix.size() || name == prefix || bare[prefix.size()] == '_';
 }
 
-// Tolerance below which a change of log p(Y|Θ) is round-off.
-double round_off(double log_likelihood) { return 1e-9 * (1.0 + std::abs(log_likelihood)); }
-
 }  // namespace
 
 PluginManifest ExpectationMaximizationLearner::manifest() {
@@ -159,7 +156,8 @@ struct ExpectationMaximizationLearner::Pass {
 
   /// Records an accepted log-likelihood and counts decreases within one linearisation.
   void accept(double log_likelihood, int iteration) {
-    if (previous_linearization == linearization && log_likelihood < previous - round_off(previous)) {
+    if (previous_linearization == linearization &&
+        log_likelihood < previous - estimation::log_likelihood_round_off(previous)) {
       ++decreases;
       if (first_decrease < 0) first_decrease = iteration;
       largest_decrease = std::max(largest_decrease, previous - log_likelihood);
@@ -300,7 +298,7 @@ void ExpectationMaximizationLearner::run(Model& model, Filter& filter, Smoother*
           pass.map(candidate);  // stabilising EM step: Θ'' = F(Θ')
           Eigen::VectorXd next = candidate;
           const double ll = pass.map(next);  // ℓ(Θ'') and F(Θ''), the next cycle's first map
-          if (ll >= ll0 - round_off(ll0) || alpha >= -1.0 || halvings >= 30) {
+          if (ll >= ll0 - estimation::log_likelihood_round_off(ll0) || alpha >= -1.0 || halvings >= 30) {
             accepted = candidate;
             accepted_next = next;
             accepted_ll = ll;

@@ -13,8 +13,6 @@ namespace estgraph::plugins {
 
 namespace {
 
-double round_off(double log_likelihood) { return 1e-9 * (1.0 + std::abs(log_likelihood)); }
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -171,7 +169,7 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
         failure = e.what();
         continue;
       }
-      if (candidate_ll >= ll - round_off(ll)) {
+      if (candidate_ll >= ll - estimation::log_likelihood_round_off(ll)) {
         accepted = true;
         break;
       }

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -80,6 +81,9 @@ class LearnerRecorder {
   std::vector<int> e_steps_at_;  ///< per history row
 };
 
+/// The change of log p(Y|Θ) below which two values are equal to round-off: 1e-9 (1 + |ℓ|)
+/// (a filter pass sums ~T·m terms of a few digits each).
+inline double log_likelihood_round_off(double log_likelihood) { return 1e-9 * (1.0 + std::abs(log_likelihood)); }
 /// max_i |b_i − a_i| / |a_i| (|a_i| below 1e-300 counts as 1e-300).
 double relative_change(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 /// Θ formatted for progress lines and messages, 4 significant digits.
