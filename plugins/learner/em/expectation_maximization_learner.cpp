@@ -278,7 +278,11 @@ void ExpectationMaximizationLearner::run(Model& model, Filter& filter, Smoother*
         pass.relinearize(theta);
         theta1 = theta;
         ll0 = pass.map(theta1);
-        pass.accept(ll0, k);
+        // Θ is unchanged, only re-evaluated under the new linearisation: its history row keeps
+        // one log-likelihood, and decreases are judged against the new value.
+        pass.previous = ll0;
+        pass.previous_linearization = pass.linearization;
+        recorder.replace_log_likelihood(ll0);
       }
       Eigen::VectorXd theta2 = theta1;
       pass.map(theta2);

@@ -67,6 +67,11 @@ class LearnerRecorder {
   void iteration(const Eigen::VectorXd& theta);
   /// Appends log p(Y|Θ^j) for the latest Θ whose likelihood was evaluated.
   void log_likelihood(double value) { result_.log_likelihood_history.push_back(value); }
+  /// Replaces the latest log-likelihood (the same Θ re-evaluated, e.g. after a relinearisation).
+  void replace_log_likelihood(double value) {
+    if (result_.log_likelihood_history.empty()) result_.log_likelihood_history.push_back(value);
+    else result_.log_likelihood_history.back() = value;
+  }
   void e_step() { ++result_.e_steps; }
   /// Progress line "iteration k/N  logL …  theta [ … ]".
   void progress(const RunContext& context, int total, const std::string& extra = {}) const;
