@@ -12,6 +12,7 @@
 #include <chrono>
 
 #include "estgraph/estimation/cramer_rao_bound.hpp"
+#include "estgraph/navigation/ins_linearization_cache.hpp"
 #include "estgraph/random.hpp"
 #include "estgraph/run_context.hpp"
 #include "expectation_maximization_learner.hpp"
@@ -86,6 +87,10 @@ void BM_EStep(benchmark::State& state) {
 BENCHMARK(BM_EStep)->Apply(Repeat);
 
 void BM_Relinearize(benchmark::State& state) {
+  // Every call a miss of the process's InsLinearizationCache (capacity 0): the full work.
+  navigation::InsLinearizationCache& cache = navigation::InsLinearizationCache::instance();
+  const std::size_t capacity = cache.capacity();
+  cache.set_capacity(0);
   auto model = bound_model();
   const Eigen::VectorXd a = *data_set()->true_parameters, b = 1.1 * a;
   bool flip = false;
@@ -93,6 +98,7 @@ void BM_Relinearize(benchmark::State& state) {
     model->relinearization()->relinearize(flip ? a : b);
     flip = !flip;
   }
+  cache.set_capacity(capacity);
 }
 BENCHMARK(BM_Relinearize)->Apply(Repeat);
 
@@ -115,6 +121,8 @@ void run_learner(benchmark::State& state, std::map<std::string, Value> given) {
   double seconds = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
+    // As a new run's data set: no linearisation of an earlier repetition is cached.
+    navigation::InsLinearizationCache::instance().clear();
     auto model = bound_model();
     state.ResumeTiming();
     const auto start = std::chrono::steady_clock::now();

@@ -3,7 +3,10 @@
 //   BM_Bind            read the data set, mechanize 51 000 IMU samples (RK4), discretise over
 //                      510 GNSS intervals
 //   BM_Relinearize     relinearize(Θ_ref) on the bound model: IMU − Θ_ref, mechanize, discretise,
-//                      INS at the epochs, true − INS (a learner does this every iteration)
+//                      INS at the epochs, true − INS (a learner does this every iteration);
+//                      BM_Bind and BM_Relinearize with the InsLinearizationCache off
+//   BM_RelinearizeCached  the same point served from the cache (a second learner of the run,
+//                      the Cramér–Rao bound at the truth and back)
 //   BM_Mechanize       the StrapdownMechanization part alone (output vector reused)
 //   BM_Discretize      the discretisation part alone (F at 51 001 samples, Φ/C/Q products;
 //                      InsErrorModelDiscretizer with its workspace reused)
@@ -24,6 +27,7 @@
 #include <map>
 #include <string>
 
+#include "estgraph/navigation/ins_linearization_cache.hpp"
 #include "estgraph/navigation/ins_data_set.hpp"
 #include "estgraph/navigation/ins_error_discretization.hpp"
 #include "estgraph/navigation/strapdown_mechanization.hpp"
@@ -72,19 +76,28 @@ RunContext context() {
 }
 
 void BM_Bind(benchmark::State& state) {
+  // With the InsLinearizationCache off: the full work of a first bind to a data set.
+  navigation::InsLinearizationCache& cache = navigation::InsLinearizationCache::instance();
+  const std::size_t capacity = cache.capacity();
+  cache.set_capacity(0);
   const DataSetPtr data = data_set();
   plugins::TightInsGpsModel model(testing::make_parameters(plugins::TightInsGpsModel::manifest(), "model"));
   for (auto _ : state) {
     model.bind(data);
     benchmark::DoNotOptimize(model.transition_matrix(510).data());
   }
+  cache.set_capacity(capacity);
 }
 BENCHMARK(BM_Bind)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
 // One relinearisation, as a learner calls it between iterations: the measured IMU minus Θ_ref,
 // re-mechanised, re-discretised, the INS at the epochs and true − INS (alternating between
-// two points, so that every call does the full work).
+// two points, with the process's InsLinearizationCache off, so that every call does the full
+// work; BM_RelinearizeCached: the same with the cache on, every call a hit).
 void BM_Relinearize(benchmark::State& state) {
+  navigation::InsLinearizationCache& cache = navigation::InsLinearizationCache::instance();
+  const std::size_t capacity = cache.capacity();
+  cache.set_capacity(0);
   auto model = bound_model();
   const Eigen::VectorXd theta = *data_set()->true_parameters;
   const Eigen::VectorXd points[2] = {theta, 10.0 * theta};
@@ -94,8 +107,24 @@ void BM_Relinearize(benchmark::State& state) {
     model->relinearize(points[k ^= 1]);
     benchmark::DoNotOptimize(model->transition_matrix(510).data());
   }
+  cache.set_capacity(capacity);
 }
 BENCHMARK(BM_Relinearize)->Unit(benchmark::kMillisecond)->Apply(Repeat);
+
+void BM_RelinearizeCached(benchmark::State& state) {
+  navigation::InsLinearizationCache::instance().clear();
+  auto model = bound_model();
+  const Eigen::VectorXd theta = *data_set()->true_parameters;
+  const Eigen::VectorXd points[2] = {theta, 10.0 * theta};
+  model->relinearize(points[0]);
+  model->relinearize(points[1]);
+  int k = 0;
+  for (auto _ : state) {
+    model->relinearize(points[k ^= 1]);
+    benchmark::DoNotOptimize(model->transition_matrix(510).data());
+  }
+}
+BENCHMARK(BM_RelinearizeCached)->Unit(benchmark::kMillisecond)->Apply(Repeat);
 
 void BM_Mechanize(benchmark::State& state) {
   const DataSetPtr data = data_set();

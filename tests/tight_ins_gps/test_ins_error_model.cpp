@@ -296,6 +296,33 @@ TEST(PseudorangeMeasurement, MatchesDirectGeometryAndCentralDifferences) {
     }
   }
 
+  // The ECEF position of each sigma point (near-point angle addition, small-angle series up to
+  // 1e-2 rad, std::sin/cos beyond) against GeographicLib's Forward: position errors from
+  // 1e-9 rad to 0.5 rad, every sign.
+  {
+    const double offsets[] = {1e-9, 3e-6, 2e-4, 9.9e-3, 1.01e-2, 0.5};
+    double worst = 0.0;
+    for (double d : offsets)
+      for (int sign = 0; sign < 4; ++sign) {
+        Eigen::MatrixXd one = Eigen::MatrixXd::Zero(11, 1);
+        one(6, 0) = (sign & 1 ? -d : d);
+        one(7, 0) = (sign & 2 ? d : -d) * 0.7;
+        one(8, 0) = 1e3 * d;
+        Eigen::MatrixXd y(4, 1);
+        nav::predict_pseudoranges(ins_position, sats, layout, one, y);
+        double x, yy, z;
+        GeographicLib::Geocentric::WGS84().Forward((0.78 + one(6, 0)) * 180.0 / M_PI,
+                                                   (-0.01 + one(7, 0)) * 180.0 / M_PI, 1500.0 + one(8, 0), x, yy, z);
+        for (int i = 0; i < 4; ++i) {
+          const Eigen::Vector3d d_s = satellites.row(i).transpose() - Eigen::Vector3d(x, yy, z);
+          const double sagnac = nav::gps::earth_rotation_rate / nav::gps::speed_of_light *
+                                (satellites(i, 0) * yy - satellites(i, 1) * x);
+          worst = std::max(worst, std::abs(y(i, 0) - (d_s.norm() + sagnac - clocks(i))));
+        }
+      }
+    EXPECT_LT(worst, 2e-8) << "pseudoranges differ from GeographicLib's geodetic -> ECEF by " << worst << " m";
+  }
+
   // Bad shapes.
   Eigen::MatrixXd wrong(3, 3);
   EXPECT_THROW(nav::predict_pseudoranges(ins_position, sats, layout, X, wrong), estgraph::DataError);

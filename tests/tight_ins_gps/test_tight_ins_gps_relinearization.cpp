@@ -5,9 +5,13 @@
 //  - linearised at the truth, the model reproduces the INS error far better than at 0;
 //  - wrong size → ConfigError, non-finite → NumericalError, unbound → DataError, an INS that
 //    leaves the Earth → NumericalError with the previous linearisation kept;
-//  - relinearize() allocates nothing after its first call (malloc is interposed in this
-//    executable, as in tests/filters/test_filter_allocations.cpp, and counted only while
-//    `counting` is set).
+//  - relinearize() allocates nothing after its first call, also when the linearisation is not
+//    in the cache (malloc is interposed in this executable, as in
+//    tests/filters/test_filter_allocations.cpp, and counted only while `counting` is set);
+//  - the process's InsLinearizationCache: a second model bound to the same data at the same
+//    point is served from it, bit for bit what an uncached bind computes; its entries die with
+//    their data set. The comparisons with "a fresh bind" run with the cache disabled, so that
+//    they compare two computations, not one object with itself.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -16,6 +20,7 @@
 #include <cstdlib>
 
 #include "estgraph/error.hpp"
+#include "estgraph/navigation/ins_linearization_cache.hpp"
 #include "takeoff_scenario.hpp"
 #include "tight_ins_gps_model.hpp"
 
@@ -48,6 +53,24 @@ Eigen::VectorXd other_theta() {
   theta << -0.03, 0.08, 0.02, 3e-5, -7e-5, 1e-4;
   return theta;
 }
+
+using estgraph::navigation::InsLinearizationCache;
+
+// Sets the process cache's capacity for one scope (0: every linearisation is computed).
+class CacheCapacity {
+ public:
+  explicit CacheCapacity(std::size_t capacity) : saved_(InsLinearizationCache::instance().capacity()) {
+    InsLinearizationCache::instance().clear();
+    InsLinearizationCache::instance().set_capacity(capacity);
+  }
+  ~CacheCapacity() {
+    InsLinearizationCache::instance().clear();
+    InsLinearizationCache::instance().set_capacity(saved_);
+  }
+
+ private:
+  std::size_t saved_;
+};
 
 std::unique_ptr<TightInsGpsModel> make_model(const std::map<std::string, Value>& given = {}) {
   return std::make_unique<TightInsGpsModel>(make_parameters(TightInsGpsModel::manifest(), "model", given));
@@ -137,6 +160,7 @@ void expect_identical(const Snapshot& a, const Snapshot& b, const std::string& l
 }  // namespace
 
 TEST(TightInsGpsRelinearization, EqualsAFreshBindAtTheNewPoint) {
+  const CacheCapacity uncached(0);
   const DataSetPtr data = data_set();
   const Eigen::VectorXd theta = true_theta() * 2.0;  // Θ, distinct from every Θ_ref below
   auto model = make_model({{"initial_parameters", Value::from_vector(theta)}});
@@ -158,6 +182,7 @@ TEST(TightInsGpsRelinearization, EqualsAFreshBindAtTheNewPoint) {
 }
 
 TEST(TightInsGpsRelinearization, BackToZeroReproducesTheFirstBinding) {
+  const CacheCapacity uncached(0);
   const DataSetPtr data = data_set();
   auto model = make_model({{"initial_parameters", Value::from_vector(true_theta())}});
   model->bind(data);
@@ -249,17 +274,30 @@ TEST(TightInsGpsRelinearization, BadInputGivesClearErrors) {
 }
 
 TEST(TightInsGpsRelinearization, AllocatesNothingAfterTheFirstCall) {
+  // Capacity 2: from the third point on every relinearisation is a miss that refills the
+  // storage of the least recently used entry (the model holds only its current one).
+  const CacheCapacity small(2);
   const DataSetPtr data = data_set();
   auto model = make_model();
   model->bind(data);
   model->relinearize(true_theta());  // sizes every buffer (none should be left to size)
-  for (const Eigen::VectorXd& reference : {other_theta(), Eigen::VectorXd(Eigen::VectorXd::Zero(6))}) {
+  for (int k = 1; k <= 4; ++k) {
+    const Eigen::VectorXd reference = other_theta() * (1.0 + 0.1 * k);
     allocations = 0;
     counting = true;
     model->relinearize(reference);
     counting = false;
-    EXPECT_EQ(allocations.load(), 0);
+    EXPECT_EQ(allocations.load(), 0) << "point " << k;
   }
+  EXPECT_EQ(InsLinearizationCache::instance().statistics().hits, 0u);
+  // A hit (point 3, still cached) allocates nothing either.
+  const Eigen::VectorXd cached_point = other_theta() * (1.0 + 0.1 * 3);
+  allocations = 0;
+  counting = true;
+  model->relinearize(cached_point);
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(InsLinearizationCache::instance().statistics().hits, 1u);
   // The interposition works: a copy of the INS solution allocates.
   allocations = 0;
   counting = true;
@@ -267,4 +305,59 @@ TEST(TightInsGpsRelinearization, AllocatesNothingAfterTheFirstCall) {
   counting = false;
   EXPECT_GE(allocations.load(), 1);
   EXPECT_EQ(copy.size(), 511u);
+}
+
+TEST(TightInsGpsRelinearization, CachedLinearisationEqualsAComputedOne) {
+  const DataSetPtr data = data_set();
+  Snapshot computed;
+  {
+    const CacheCapacity uncached(0);
+    auto model = make_model({{"nominal_bias", Value::from_vector(other_theta())}});
+    model->bind(data);
+    computed = snapshot(*model);
+  }
+  const CacheCapacity cached(16);
+  auto first = make_model({{"nominal_bias", Value::from_vector(other_theta())}});
+  first->bind(data);
+  auto second = make_model({{"nominal_bias", Value::from_vector(other_theta())}});
+  second->bind(data);  // the same data and point: served from the cache
+  const InsLinearizationCache::Statistics statistics = InsLinearizationCache::instance().statistics();
+  EXPECT_EQ(statistics.misses, 1u);
+  EXPECT_EQ(statistics.hits, 1u);
+  expect_identical(snapshot(*second), computed, "served from the cache");
+  // Relinearised at a cached point (first's), and back: hits, the same matrices.
+  auto third = make_model();
+  third->bind(data);
+  third->relinearize(other_theta());
+  expect_identical(snapshot(*third), computed, "relinearised onto a cached point");
+  EXPECT_EQ(InsLinearizationCache::instance().statistics().hits, 2u);
+  // Different IMU noise levels are a different linearisation (Q_t).
+  auto noisier = make_model({{"nominal_bias", Value::from_vector(other_theta())},
+                             {"gyro_noise", Value::real(1e-3)}});
+  noisier->bind(data);
+  EXPECT_EQ(InsLinearizationCache::instance().statistics().misses, 3u);
+  EXPECT_FALSE(noisier->process_noise(100) == second->process_noise(100));
+}
+
+TEST(TightInsGpsRelinearization, CacheEntriesDieWithTheirDataSet) {
+  const CacheCapacity cached(16);
+  const ScenarioData scenario(kScenario);
+  {
+    const DataSetPtr run_data = scenario.generate(60);
+    auto model = make_model();
+    model->bind(run_data);
+    model->relinearize(true_theta());
+    auto again = make_model();
+    again->bind(run_data);
+    EXPECT_EQ(InsLinearizationCache::instance().statistics().hits, 1u);
+    EXPECT_EQ(InsLinearizationCache::instance().size(), 2u);
+  }
+  // The models (and with them the data set) are gone: their entries no longer count, and a
+  // data set made anew with the same contents is another data set (a miss, not a stale hit).
+  EXPECT_EQ(InsLinearizationCache::instance().size(), 0u);
+  const DataSetPtr remade = scenario.generate(60);
+  auto fresh = make_model();
+  fresh->bind(remade);
+  EXPECT_EQ(InsLinearizationCache::instance().statistics().misses, 3u);
+  EXPECT_EQ(InsLinearizationCache::instance().size(), 1u);
 }

@@ -10,6 +10,7 @@
 #include "estgraph/navigation/imu_sample.hpp"
 #include "estgraph/navigation/ins_data_set.hpp"
 #include "estgraph/navigation/ins_error_discretization.hpp"
+#include "estgraph/navigation/ins_linearization_cache.hpp"
 #include "estgraph/navigation/ins_navigation_error.hpp"
 #include "estgraph/navigation/pseudorange_measurement.hpp"
 #include "estgraph/navigation/strapdown_mechanization.hpp"
@@ -220,10 +221,7 @@ void TightInsGpsModel::bind(DataSetPtr data) {
   epoch_count_ = 0;
   if (!data) throw DataError("node '" + node_ + "' (model.tight_ins_gps): bind() got no data set");
   read(*data);
-  mechanise(nominal_bias_);
-  discretise(nominal_bias_);
-  truth();
-  linearization_point_ = nominal_bias_;
+  linearize(data, nominal_bias_);
   data_ = std::move(data);
   epoch_count_ = static_cast<int>(times_.size()) - 1;
   update_offsets();
@@ -243,25 +241,32 @@ void TightInsGpsModel::relinearize(const Eigen::VectorXd& theta_reference) {
     message << prefix() << "Theta_ref has a non-finite entry: [" << theta_reference.transpose() << "]";
     throw NumericalError(message.str());
   }
-  // mechanise() and the discretiser write only work buffers; the per-epoch matrices change
-  // once both have succeeded, so a failure (e.g. NumericalError from an INS driven off the
-  // Earth by an absurd Theta_ref) leaves the previous linearisation in place.
+  // The new linearisation is made (or found) before the per-epoch matrices change, so a failure
+  // (e.g. NumericalError from an INS driven off the Earth by an absurd Theta_ref) leaves the
+  // previous linearisation in place.
   auto at = [&] {
     std::ostringstream message;
     message << prefix() << "at Theta_ref = [" << theta_reference.transpose() << "]: ";
     return message.str();
   };
   try {
-    mechanise(theta_reference);
-    discretise(theta_reference);
+    linearize(data_, theta_reference);
   } catch (const NumericalError& e) {
     throw NumericalError(at() + e.what() + " (the previous linearisation is kept)");
   } catch (const DataError& e) {
     throw DataError(at() + e.what() + " (the previous linearisation is kept)");
   }
-  truth();
-  linearization_point_ = theta_reference;
   update_offsets();
+}
+
+void TightInsGpsModel::linearize(const DataSetPtr& data, const Eigen::VectorXd& theta_reference) {
+  std::shared_ptr<const nav::InsLinearization> linearization = nav::InsLinearizationCache::instance().find_or_compute(
+      data, imu_noise_, theta_reference,
+      [&](nav::InsLinearization& out) { mechanise_and_discretise(theta_reference, out); });
+  apply(*linearization, theta_reference);
+  linearization_ = std::move(linearization);
+  linearization_point_ = theta_reference;
+  truth();
 }
 
 // --- read: everything that does not depend on Θ_ref, once per bind() -------------------------
@@ -290,7 +295,6 @@ void TightInsGpsModel::read(const DataSet& d) {
   // The measured IMU (kept: every relinearisation re-mechanises it) and the initial INS state.
   measured_imu_ = nav::ins_data::read_imu(d);
   initial_ins_ = nav::ins_data::read_initial_state(d);
-  corrected_imu_ = measured_imu_;
 
   scratch_ = Eigen::VectorXd::Zero(kStateDimension);
 
@@ -304,7 +308,6 @@ void TightInsGpsModel::read(const DataSet& d) {
   const int n = kStateDimension;
   epochs_.assign(static_cast<std::size_t>(T) + 1, Epoch());
   epochs_[0].time = times_[0];
-  ins_at_epochs_.assign(static_cast<std::size_t>(T) + 1, nav::NavigationState());
   for (int t = 1; t <= T; ++t) {
     const std::size_t k = static_cast<std::size_t>(t);
     Epoch& e = epochs_[k];
@@ -428,16 +431,35 @@ void TightInsGpsModel::read(const DataSet& d) {
   }
 }
 
-// --- mechanise: the nominal INS of Θ_ref --------------------------------------------------
-void TightInsGpsModel::mechanise(const Eigen::VectorXd& theta_reference) {
+// --- mechanise + discretise: the INS linearisation of Θ_ref ---------------------------------
+namespace {
+// Work buffers of mechanise_and_discretise(), per thread: ≈ 15 MB on takeoff-510 that a new
+// model instance (one per run and learner) would otherwise allocate and page in again.
+struct LinearizationWorkspace {
+  nav::ImuSeries corrected_imu;              // measured IMU − Θ_ref
+  std::vector<nav::NominalSample> nominal;  // its strapdown solution, every IMU row
+  nav::InsErrorModelDiscretizer discretizer;
+};
+LinearizationWorkspace& workspace() {
+  thread_local LinearizationWorkspace w;
+  return w;
+}
+}  // namespace
+
+void TightInsGpsModel::mechanise_and_discretise(const Eigen::VectorXd& theta_reference,
+                                                nav::InsLinearization& linearization) const {
+  LinearizationWorkspace& w = workspace();
   // The measured IMU minus Θ_ref (rates: b per sample; increments: b Δt per interval, row 0
-  // stays zero), into a buffer of the same size: no allocation after bind().
+  // stays zero).
   const Eigen::Vector3d b_a = theta_reference.head<3>();
   const Eigen::Vector3d b_g = theta_reference.tail<3>();
   const nav::ImuSeries& measured = measured_imu_;
-  nav::ImuSeries& imu = corrected_imu_;
+  nav::ImuSeries& imu = w.corrected_imu;
   const std::size_t rows = measured.time.size();
-  if (imu.time.size() != rows) imu = measured;
+  imu.kind = measured.kind;
+  imu.time = measured.time;
+  imu.accelerometer.resize(rows);
+  imu.gyro.resize(rows);
   if (measured.kind == nav::ImuInputKind::Rates) {
     for (std::size_t i = 0; i < rows; ++i) {
       imu.accelerometer[i] = measured.accelerometer[i] - b_a;
@@ -453,27 +475,28 @@ void TightInsGpsModel::mechanise(const Eigen::VectorXd& theta_reference) {
     }
   }
   const nav::StrapdownMechanization mechanization;
-  mechanization.run(imu, initial_ins_, nominal_);
-}
+  mechanization.run(imu, initial_ins_, w.nominal);
 
-// --- discretise: A_t, C_t, u_t = C_t Θ_ref, Q_t and the INS at the epochs --------------------
-void TightInsGpsModel::discretise(const Eigen::VectorXd& theta_reference) {
-  discretizer_.run(nominal_, times_, imu_noise_, discrete_);
-  // From here on nothing throws: the discretiser checked that every epoch lies on the
-  // nominal trajectory.
+  w.discretizer.run(w.nominal, times_, imu_noise_, linearization.intervals);
   const std::size_t T = times_.size() - 1;
+  linearization.ins_at_epochs.resize(T + 1);
   std::size_t cursor = 0;
   auto nominal_state = [](const nav::NominalSample& s) -> const nav::NavigationState& { return s.state; };
-  ins_at_epochs_[0] = state_at(nominal_, nominal_state, times_[0], cursor, what_);
+  for (std::size_t k = 0; k <= T; ++k)
+    linearization.ins_at_epochs[k] = state_at(w.nominal, nominal_state, times_[k], cursor, what_);
+}
+
+// A_t, C_t, u_t = C_t Θ_ref, Q_t and p_t^INS from a linearisation (nothing here throws).
+void TightInsGpsModel::apply(const nav::InsLinearization& linearization, const Eigen::VectorXd& theta_reference) {
+  const std::size_t T = times_.size() - 1;
   for (std::size_t k = 1; k <= T; ++k) {
-    const nav::DiscreteInsErrorModel& model = discrete_[k - 1];
+    const nav::DiscreteInsErrorModel& model = linearization.intervals[k - 1];
     Epoch& e = epochs_[k];
     e.transition.topLeftCorner<kInsStates, kInsStates>() = model.transition;
     e.parameter_matrix.topRows<kInsStates>() = model.bias_input;
     e.known_input.noalias() = e.parameter_matrix * theta_reference;
     e.noise.topLeftCorner<kInsStates, kInsStates>() = model.noise_covariance;
     e.ins_position = model.ins_position;
-    ins_at_epochs_[k] = state_at(nominal_, nominal_state, times_[k], cursor, what_);
   }
 }
 
@@ -483,7 +506,7 @@ void TightInsGpsModel::truth() {
   Eigen::MatrixXd& states = *true_states_;
   for (std::size_t k = 0; k < true_at_epochs_.size(); ++k)
     states.col(static_cast<Eigen::Index>(k)).head<kInsStates>() =
-        nav::ins_error_state(true_at_epochs_[k], ins_at_epochs_[k]);
+        nav::ins_error_state(true_at_epochs_[k], linearization_->ins_at_epochs[k]);
 }
 
 const DataSet& TightInsGpsModel::data() const {

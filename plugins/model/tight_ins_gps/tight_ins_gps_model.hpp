@@ -54,6 +54,7 @@
 /// and the filter consistent.
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,6 +63,7 @@
 #include "estgraph/navigation/earth_model.hpp"
 #include "estgraph/navigation/imu_sample.hpp"
 #include "estgraph/navigation/ins_error_discretization.hpp"
+#include "estgraph/navigation/ins_linearization_cache.hpp"
 #include "estgraph/navigation/navigation_state.hpp"
 #include "estgraph/navigation/strapdown_mechanization.hpp"
 #include "estgraph/plugin.hpp"
@@ -131,7 +133,7 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
 
   /// The nominal INS solution at epochs 0..T (after bind(), of the current linearisation
   /// point), e.g. to turn estimated errors into a navigation solution: true ≈ INS + X̂.
-  const std::vector<navigation::NavigationState>& ins_solution() const { return ins_at_epochs_; }
+  const std::vector<navigation::NavigationState>& ins_solution() const { return linearization_->ins_at_epochs; }
 
  private:
   struct Epoch {
@@ -151,11 +153,16 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
 
   const Epoch& epoch(int t, const char* what) const;
   void update_offsets();
-  // The steps of bind(); relinearize() repeats the last three.
-  void read(const DataSet& data);                          ///< what does not depend on Θ_ref
-  void mechanise(const Eigen::VectorXd& theta_reference);  ///< corrected IMU → nominal_
-  void discretise(const Eigen::VectorXd& theta_reference); ///< nominal_ → A_t, C_t, u_t, Q_t, p_t^INS
-  void truth();                                            ///< true − INS at the epochs
+  // The steps of bind(); relinearize() repeats linearize().
+  void read(const DataSet& data);  ///< what does not depend on Θ_ref
+  /// The linearisation of Θ_ref (from the process's InsLinearizationCache, or made by
+  /// mechanise_and_discretise()), applied: A_t, C_t, u_t, Q_t, p_t^INS, truth().
+  void linearize(const DataSetPtr& data, const Eigen::VectorXd& theta_reference);
+  /// Corrected IMU → nominal INS → discretised error model and the INS at the epochs.
+  void mechanise_and_discretise(const Eigen::VectorXd& theta_reference,
+                                navigation::InsLinearization& linearization) const;
+  void apply(const navigation::InsLinearization& linearization, const Eigen::VectorXd& theta_reference);
+  void truth();  ///< true − INS at the epochs
 
   std::string node_;
   // Configuration (optional values resolved against the data set in bind()).
@@ -180,14 +187,10 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
   Eigen::VectorXd initial_mean_;
   Eigen::MatrixXd initial_covariance_;
 
-  // The current linearisation (mechanise(), discretise(), truth()) and its work buffers.
+  // The current linearisation (shared with the cache and other instances; immutable).
   Eigen::VectorXd linearization_point_;
-  navigation::ImuSeries corrected_imu_;              ///< measured IMU − Θ_ref
-  std::vector<navigation::NominalSample> nominal_;  ///< its strapdown solution, every IMU row
-  navigation::InsErrorModelDiscretizer discretizer_;
-  std::vector<navigation::DiscreteInsErrorModel> discrete_;
+  std::shared_ptr<const navigation::InsLinearization> linearization_;
   std::optional<Eigen::MatrixXd> true_states_;
-  std::vector<navigation::NavigationState> ins_at_epochs_;
   Eigen::VectorXd scratch_;  ///< C_t Θ in update_offsets()
 };
 

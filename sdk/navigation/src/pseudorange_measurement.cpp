@@ -31,6 +31,57 @@ Eigen::Index check_shapes(const char* what, const PseudorangeSatellites& satelli
   return m;
 }
 
+// sin δ and cos δ: for |δ| ≤ 1e-2 (the INS position error of every sigma point in practice:
+// 1e-2 rad is 64 km) by their Taylor series, whose first omitted terms are below 1e-27 of the
+// result, i.e. exact to round-off; std::sin/cos otherwise.
+inline void sin_cos_of_small_angle(double d, double& s, double& c) {
+  if (!(std::abs(d) <= 1e-2)) {
+    s = std::sin(d);
+    c = std::cos(d);
+    return;
+  }
+  const double d2 = d * d;
+  s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+  c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+}
+
+// r_e of geodetic positions near a fixed one (the INS position of an epoch): the sines and
+// cosines of the fixed latitude and longitude are formed once and the offsets enter by the
+// angle-addition formulas, instead of a GeographicLib Forward (sincosd with its exact degree
+// reduction) per sigma point — the same closed form (Groves 2013, eq. (2.112)), equal to it
+// to round-off (≈ 1e-9 m, checked in tests/tight_ins_gps/test_ins_error_model.cpp).
+class GeodeticToEcefNear {
+ public:
+  GeodeticToEcefNear(const GeodeticPosition& base, const EarthModel& earth)
+      : base_(base),
+        a_(earth.equatorial_radius()),
+        e2_(earth.eccentricity_squared()),
+        sin_latitude_(std::sin(base.latitude)),
+        cos_latitude_(std::cos(base.latitude)),
+        sin_longitude_(std::sin(base.longitude)),
+        cos_longitude_(std::cos(base.longitude)) {}
+
+  Eigen::Vector3d operator()(double d_latitude, double d_longitude, double d_height) const {
+    double s, c;
+    sin_cos_of_small_angle(d_latitude, s, c);
+    const double sin_latitude = sin_latitude_ * c + cos_latitude_ * s;
+    const double cos_latitude = cos_latitude_ * c - sin_latitude_ * s;
+    sin_cos_of_small_angle(d_longitude, s, c);
+    const double sin_longitude = sin_longitude_ * c + cos_longitude_ * s;
+    const double cos_longitude = cos_longitude_ * c - sin_longitude_ * s;
+    const double height = base_.height + d_height;
+    const double R_E = a_ / std::sqrt(1.0 - e2_ * sin_latitude * sin_latitude);
+    const double horizontal = (R_E + height) * cos_latitude;
+    return Eigen::Vector3d(horizontal * cos_longitude, horizontal * sin_longitude,
+                           (R_E * (1.0 - e2_) + height) * sin_latitude);
+  }
+
+ private:
+  GeodeticPosition base_;
+  double a_, e2_;
+  double sin_latitude_, cos_latitude_, sin_longitude_, cos_longitude_;
+};
+
 }  // namespace
 
 void predict_pseudoranges(const GeodeticPosition& ins_position, const PseudorangeSatellites& satellites,
@@ -43,13 +94,12 @@ void predict_pseudoranges(const GeodeticPosition& ins_position, const Pseudorang
             << Y.rows() << " x " << Y.cols();
     throw DataError(message.str());
   }
-  const EarthModel& earth = EarthModel::wgs84();
+  const GeodeticToEcefNear to_ecef(ins_position, EarthModel::wgs84());
   const Eigen::MatrixXd& positions = *satellites.positions_e;
   const Eigen::VectorXd& clocks = *satellites.clock_corrections;
   for (Eigen::Index j = 0; j < X.cols(); ++j) {
-    const Eigen::Vector3d r = earth.geodetic_to_ecef(ins_position.latitude + X(layout.position, j),
-                                                     ins_position.longitude + X(layout.position + 1, j),
-                                                     ins_position.height + X(layout.position + 2, j));
+    const Eigen::Vector3d r =
+        to_ecef(X(layout.position, j), X(layout.position + 1, j), X(layout.position + 2, j));
     const double clock_bias = X(layout.clock_bias, j);
     for (Eigen::Index i = 0; i < m; ++i) {
       const Eigen::Vector3d r_s = positions.row(i).transpose();
