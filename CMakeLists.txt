@@ -11,6 +11,16 @@ endif()
 
 option(ESTGRAPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ESTGRAPH_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
+set(ESTGRAPH_SANITIZE "" CACHE STRING
+    "Sanitizers for the whole build (host, libraries, plugins, tests), e.g. address,undefined")
+
+if(ESTGRAPH_SANITIZE)
+  # Everything in one build: a plugin and a host that disagree on ASan corrupt each other's heap
+  # (PLATFORM.md, "Eigen across the boundary"). Any report fails the test that caused it.
+  add_compile_options(-fsanitize=${ESTGRAPH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g1)
+  add_link_options(-fsanitize=${ESTGRAPH_SANITIZE})
+  add_compile_definitions(ESTGRAPH_SANITIZED_BUILD=1)
+endif()
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/sdk/cmake /usr/share/cmake/geographiclib)

@@ -22,6 +22,9 @@ nodes:
       max_iterations: 20
       step_tolerance: 1.0e-3
       relinearize_every: 1
+      # The first pass on bind()'s open-loop linearisation: from 10x the truth it is as good a
+      # first step, and saves relinearising at a point never visited again.
+      relinearize_at_start: false
   oracle_model:
     plugin: model.tight_ins_gps
     params:

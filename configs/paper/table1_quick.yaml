@@ -21,10 +21,11 @@ nodes:
 
   scoring:
     plugin: learner.scoring
-    params: { max_iterations: 20, step_tolerance: 1.0e-3, relinearize_every: 1 }
+    params: { max_iterations: 20, step_tolerance: 1.0e-3, relinearize_every: 1, relinearize_at_start: false }
   augmented:
     plugin: learner.augmented_state
-    params: { prior_sigma: [0.5, 0.5, 0.5, 5.0e-4, 5.0e-4, 5.0e-4], max_iterations: 3, relinearize_every: 1 }
+    params: { prior_sigma: [0.5, 0.5, 0.5, 5.0e-4, 5.0e-4, 5.0e-4], max_iterations: 3, relinearize_every: 1,
+              relinearize_at_start: false }
 
   oracle_model:
     plugin: model.tight_ins_gps

@@ -1,20 +1,36 @@
 #pragma once
-// Counting heap allocations in a test executable: malloc is interposed for the whole process
-// (every library too) and counted only while `counting` is set, e.g.
+// Counting heap allocations in a test executable: every allocation of the process (every
+// library too) is counted while `counting` is set, e.g.
 //     allocations = 0; counting = true; filter.run(...); counting = false;
 //     EXPECT_EQ(allocations.load(), 0);
-// It defines malloc, so include it in exactly one translation unit of an executable.
+// Normally malloc itself is interposed; under AddressSanitizer (which owns malloc) the count
+// comes from its allocation hook instead, so the allocation tests run in the sanitizer suite
+// too. It defines malloc (or installs the hook), so include it in exactly one translation unit
+// of an executable.
 #include <atomic>
 #include <cstddef>
-
-extern "C" void* __libc_malloc(std::size_t size);
 
 namespace allocation_counter {
 inline std::atomic<bool> counting{false};
 inline std::atomic<long> allocations{0};
 }  // namespace allocation_counter
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/allocator_interface.h>
+
+namespace allocation_counter {
+inline void count_allocation(const volatile void*, std::size_t) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
+}
+inline void ignore_free(const volatile void*) {}
+inline const int hooks_installed = __sanitizer_install_malloc_and_free_hooks(count_allocation, ignore_free);
+}  // namespace allocation_counter
+
+#else
+extern "C" void* __libc_malloc(std::size_t size);
+
 extern "C" void* malloc(std::size_t size) {
   if (allocation_counter::counting.load(std::memory_order_relaxed)) allocation_counter::allocations.fetch_add(1);
   return __libc_malloc(size);
 }
+#endif

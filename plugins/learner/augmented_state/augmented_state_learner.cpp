@@ -64,8 +64,7 @@ void AugmentedStateLearner::run(Model& model, Filter& filter, Smoother* smoother
   SmootherResult smoothed;
   for (int k = 0; k < controls_.max_iterations; ++k) {
     if (context.cancelled()) break;
-    if (controls_.relinearize_every > 0 && (k > 0 || relinearization->linearization_point() != theta) &&
-        controls_.relinearize_before(k))
+    if (k == 0 ? controls_.relinearize_first(relinearization, theta) : controls_.relinearize_before(k))
       relinearization->relinearize(theta);
     model.set_parameters(theta0);  // the inner Θ is unused by the augmented dynamics; keep it defined
     AugmentedStateModel augmented(model, theta0, prior);

@@ -208,7 +208,7 @@ void ExpectationMaximizationLearner::run(Model& model, Filter& filter, Smoother*
   estimation::LearnerRecorder recorder(model, theta, result);
   Pass pass{model, filter, *smoother, context, recorder, blocks, names, m_step_};
   pass.exact_e_step = model.linear_measurement() != nullptr && controls_.relinearize_every == 0;
-  if (controls_.relinearize_every > 0 && relinearization->linearization_point() != theta)
+  if (controls_.relinearize_first(relinearization, theta))
     pass.relinearize(theta);
   else
     pass.prepare();

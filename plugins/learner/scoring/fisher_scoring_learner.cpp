@@ -36,6 +36,12 @@ PluginManifest FisherScoringLearner::manifest() {
             "resolve them",
             0.0)
       .integer("max_step_halvings", 20, "", "Step halvings before giving up on an iteration", 0, 60)
+      .real("stall_tolerance", 0.1, "",
+            "When no step halving increases log p(Y|Theta): converged if the full step is below this many bound "
+            "standard errors (the score is the linearised model's, the filter's log-likelihood also carries the "
+            "measurement's curvature, so their maxima differ by a small fraction of a standard error), else "
+            "failed",
+            0.0)
       .real("relinearize_threshold", 0.1, "",
             "With relinearize_every: skip a due relinearisation while the new Theta is within this many bound "
             "standard errors of the linearisation point (the linearisation error it would remove is second order "
@@ -53,6 +59,7 @@ FisherScoringLearner::FisherScoringLearner(const Parameters& params)
   step_tolerance_ = params.real("step_tolerance");
   decrement_tolerance_ = params.real("decrement_tolerance");
   max_step_halvings_ = static_cast<int>(params.integer("max_step_halvings"));
+  stall_tolerance_ = params.real("stall_tolerance");
   relinearize_threshold_ = params.real("relinearize_threshold");
 }
 
@@ -96,7 +103,7 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
     relinearize_time += seconds_since(start);
   };
 
-  if (controls_.relinearize_every > 0 && relinearization->linearization_point() != theta) relinearize(theta);
+  if (controls_.relinearize_first(relinearization, theta)) relinearize(theta);
   double ll = filter_pass(theta);
   sensitivity_pass();
   recorder.log_likelihood(ll);
@@ -183,6 +190,11 @@ void FisherScoringLearner::run(Model& model, Filter& filter, Smoother*, const Ru
       if (size < step_tolerance_) {
         why << "step of " << size << " standard errors < " << step_tolerance_ << " (no increase of log p(Y|theta))";
         converged = true;
+      } else if (size < stall_tolerance_) {
+        why << "no increase of log p(Y|theta) along a step of " << size << " standard errors < stall_tolerance "
+            << stall_tolerance_ << ": at the filter's maximum to the accuracy of the linearised score";
+        converged = true;
+        result.diagnostics["stalled_at_maximum"] = 1.0;
       } else {
         why << "log p(Y|theta) did not increase along the scoring direction after " << max_step_halvings_
             << " step halvings (full step " << size << " standard errors)";

@@ -47,6 +47,7 @@ class FisherScoringLearner final : public Learner {
   double step_tolerance_ = 1e-3;
   double decrement_tolerance_ = 1e-4;
   int max_step_halvings_ = 20;
+  double stall_tolerance_ = 0.1;
   double relinearize_threshold_ = 0.1;
 };
 

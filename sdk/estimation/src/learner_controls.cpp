@@ -18,6 +18,10 @@ void LearnerControls::declare(ParameterSchema& s, const LearnerControls& d) {
                "Move the model's linearisation point to the current Theta every N iterations (0 = never: the "
                "paper's open-loop linearisation). Needs a model with the Relinearization capability",
                0, 1e7)
+      .boolean("relinearize_at_start", d.relinearize_at_start,
+               "With relinearize_every > 0: relinearise at the starting Theta before the first pass (false: the "
+               "first pass uses the model's own linearisation, e.g. bind()'s, saving one relinearisation of a "
+               "far starting point)")
       .optional("initial_parameters", ParameterType::Vector, "",
                 "Starting Theta (size p, the model's parameter units); default: the model's initial_parameters")
       .boolean("cramer_rao", d.cramer_rao,
@@ -37,6 +41,7 @@ LearnerControls LearnerControls::read(const Parameters& p) {
   c.parameter_tolerance = p.real("parameter_tolerance");
   c.log_likelihood_tolerance = p.real("log_likelihood_tolerance");
   c.relinearize_every = static_cast<int>(p.integer("relinearize_every"));
+  c.relinearize_at_start = p.boolean("relinearize_at_start");
   if (p.has("initial_parameters")) {
     c.initial_parameters = p.vector("initial_parameters");
     if (!c.initial_parameters->allFinite()) p.fail("initial_parameters", "every entry must be finite");

@@ -27,6 +27,11 @@ struct LearnerControls {
   /// Move the model's linearisation point to Θ̂ every N iterations (0 = never: the paper's
   /// open-loop form). Needs the model's Relinearization capability.
   int relinearize_every = 0;
+  /// With relinearize_every > 0: also move the linearisation point to the starting Θ before
+  /// the first pass (false: the first pass runs on the model's own linearisation, e.g. the
+  /// open-loop one of bind(), which from a far start such as 10x the truth is as good a
+  /// first step and saves one relinearisation of a point never visited again).
+  bool relinearize_at_start = true;
   /// Start here instead of model.parameters() when given.
   std::optional<Eigen::VectorXd> initial_parameters;
   /// Compute the Cramér–Rao bound at Θ̂ (and at the truth when known) at the end.
@@ -55,6 +60,12 @@ struct LearnerControls {
   /// linearisation point differs from Θ).
   bool relinearize_before(int iteration) const {
     return relinearize_every > 0 && iteration % relinearize_every == 0;
+  }
+  /// Whether to relinearise at the starting Θ before the first pass: relinearize_every > 0,
+  /// relinearize_at_start, and the model's linearisation point differs from Θ.
+  bool relinearize_first(const Relinearization* relinearization, const Eigen::VectorXd& theta) const {
+    return relinearize_every > 0 && relinearize_at_start && relinearization != nullptr &&
+           relinearization->linearization_point() != theta;
   }
 };
 
