@@ -3,15 +3,20 @@
 //   estgraph describe <plugin>
 //   estgraph validate <graph.yaml> [--set node.param=value]...
 //   estgraph run <graph.yaml> [--out DIR] [--runs N] [--threads N] [--seed S] [--set ...]... [--quiet]
+// A run writes its results folder beside DIR and replaces DIR only when it completes, and only
+// if DIR is absent, empty or estgraph's own (staged_results_folder.hpp); there is no --force,
+// since estgraph never deletes what it did not write.
 // Exit codes: 0 success, 1 runtime error (a plugin failed during a run), 2 configuration,
 // validation or usage error, 130 interrupted (Ctrl-C).
 
 #include <CLI/CLI.hpp>
 
 #include <atomic>
+#include <charconv>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "estgraph/framework/close_names.hpp"
@@ -151,6 +156,17 @@ int command_validate(const std::vector<std::string>& plugin_paths, const std::st
   }
 }
 
+/// --seed as the graph's experiment.seed takes it: a non-negative integer (CLI11 alone would
+/// wrap "-5" to 2^64 - 5). Returns the reason if `text` is not one.
+std::string parse_seed(const std::string& text, std::uint64_t& seed) {
+  const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits) return "--seed: expected an integer >= 0, got " + text;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
+  if (error != std::errc() || end != text.data() + text.size())
+    return "--seed: " + text + " is too large (at most " + std::to_string(std::numeric_limits<std::uint64_t>::max()) + ")";
+  return {};
+}
+
 std::string wall_time(double seconds) {
   if (seconds >= 60) return fw::ProgressDisplay::format_duration(seconds);
   char buffer[32];
@@ -192,7 +208,8 @@ int command_run(const std::vector<std::string>& plugin_paths, const RunArguments
     std::signal(SIGINT, SIG_DFL);
     if (result.cancelled) {
       std::cerr << "interrupted: " << result.runs_completed << " of " << result.runs_requested
-                << " runs completed; partial results in " << result.output_directory.string() << "\n";
+                << " runs completed; partial results and error.txt in " << result.output_directory.string() << " ("
+                << result.requested_directory.string() << " left as it was)\n";
       return kExitInterrupted;
     }
     if (!a.quiet)
@@ -242,15 +259,18 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "Run an experiment and write its results folder");
   RunArguments run_arguments;
   int runs = 0, threads = -1;
-  std::uint64_t seed = 0;
+  std::string seed;
   run->add_option("graph", run_arguments.graph, "Graph file (YAML)")->required();
   run->add_option("--out", run_arguments.out, "Results folder (default: the graph's outputs.directory)")->type_name("DIR");
   CLI::Option* runs_option =
-      run->add_option("--runs", runs, "Number of Monte Carlo runs (overrides experiment.runs)")->check(CLI::Range(1, 100000000));
+      run->add_option("--runs", runs, "Number of Monte Carlo runs (overrides experiment.runs; at most " +
+                                           std::to_string(fw::kMaxCampaignRuns) + ")")
+          ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   CLI::Option* threads_option =
       run->add_option("--threads", threads, "Worker threads (0 = all cores; overrides experiment.threads)")
           ->check(CLI::Range(0, 4096));
-  CLI::Option* seed_option = run->add_option("--seed", seed, "Master seed (overrides experiment.seed)");
+  CLI::Option* seed_option =
+      run->add_option("--seed", seed, "Master seed, an integer >= 0 (overrides experiment.seed)")->type_name("SEED");
   run->add_option("--set", run_arguments.sets, "Override a parameter: node.param=value (value in YAML)")
       ->type_name("NODE.PARAM=VALUE");
   run->add_flag("--quiet,-q", run_arguments.quiet, "No progress display and no warnings");
@@ -275,7 +295,15 @@ int main(int argc, char** argv) {
     if (run->parsed()) {
       if (runs_option->count() > 0) run_arguments.runs = runs;
       if (threads_option->count() > 0) run_arguments.threads = threads;
-      if (seed_option->count() > 0) run_arguments.seed = seed;
+      if (seed_option->count() > 0) {
+        std::uint64_t value = 0;
+        const std::string problem = parse_seed(seed, value);
+        if (!problem.empty()) {
+          std::cerr << "error: " << problem << " (see 'estgraph --help')\n";
+          return kExitConfigError;
+        }
+        run_arguments.seed = value;
+      }
       return command_run(plugin_paths, run_arguments);
     }
   } catch (const std::exception& e) {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -20,6 +21,7 @@
 #include "estgraph/framework/progress_display.hpp"
 #include "estgraph/framework/results_folder.hpp"
 #include "estgraph/framework/run_reporter.hpp"
+#include "estgraph/framework/staged_results_folder.hpp"
 
 namespace estgraph::framework {
 
@@ -36,10 +38,36 @@ std::uint64_t node_seed(std::uint64_t seed_of_run, const std::string& node) {
   return Random::derive(seed_of_run, Random::hash(node.c_str()));
 }
 
+namespace {
+
+/// A graph may come from anyone: the folder it names for its results (outputs.directory, or
+/// results/<name>) must stay below the working directory. Only the command line's --out (the
+/// user's own choice) may name any folder.
+void check_graph_output_directory(const Graph& graph, Diagnostics& diagnostics) {
+  const std::string& directory = graph.output_directory;
+  const bool written = graph.output_location.line > 0;
+  const SourceLocation where = written ? graph.output_location : SourceLocation{graph.file, 0, 0};
+  const std::string what = written ? "outputs.directory '" + directory + "'"
+                                   : "the default results folder '" + directory + "' (results/<name>)";
+  std::string problem;
+  if (directory.empty()) problem = "is empty";
+  else if (fs::path(directory).is_absolute()) problem = "is an absolute path";
+  else
+    for (const fs::path& component : fs::path(directory))
+      if (component == "..") problem = "has a '..' component";
+  if (!problem.empty())
+    diagnostics.error(where, what + " " + problem +
+                                 ": a graph may only name a results folder below the working directory; write a "
+                                 "relative path without '..' (e.g. results/" + graph.name + ")");
+}
+
+}  // namespace
+
 ValidatedGraph load_graph(const fs::path& file, const std::vector<std::string>& sets,
                           const std::vector<fs::path>& plugin_paths, std::vector<std::string>* warnings) {
   Diagnostics diagnostics;
   Graph graph = read_graph_file(file, diagnostics);
+  if (!diagnostics.has_errors()) check_graph_output_directory(graph, diagnostics);  // else the graph may be half read
   if (diagnostics.has_errors()) throw GraphError(diagnostics, file.string());
   // Malformed --set arguments are reported together with everything validation finds.
   std::vector<ParameterOverride> overrides = parse_overrides(sets, diagnostics);
@@ -93,16 +121,33 @@ struct NodeOutput {
   ChainResult chain;
 };
 
+/// run_seeds listed in resolved.yaml.
+constexpr int kListedRunSeeds = 1000;
+
 class Campaign {
  public:
   Campaign(const ValidatedGraph& graph, const RunOptions& options) : g_(graph), options_(options) {
     runs_ = options.runs.value_or(graph.runs);
     if (runs_ < 1) throw ConfigError("--runs: expected an integer >= 1, got " + std::to_string(runs_));
+    const ExperimentSpec& spec = graph.graph.experiment;
+    if (options.runs && runs_ > 1 && graph.mode == ExperimentMode::Single && spec.mode_location.line > 0)
+      throw ConfigError("--runs " + std::to_string(runs_) + ": the graph sets experiment.mode: single (" +
+                        spec.mode_location.str() + "), which runs exactly once; set mode: monte_carlo in the graph to "
+                        "run a campaign of " + std::to_string(runs_) + " runs");
     mode_ = options.runs ? (runs_ > 1 ? ExperimentMode::MonteCarlo : graph.mode) : graph.mode;
     if (options.runs && runs_ > 1) mode_ = ExperimentMode::MonteCarlo;
     master_seed_ = options.seed.value_or(graph.seed);
     points_ = graph.sweep_points();
-    jobs_ = points_ * runs_;
+    const long long jobs = static_cast<long long>(points_) * runs_;
+    if (jobs > kMaxCampaignRuns) {
+      std::string asked = options.runs ? "--runs " + std::to_string(runs_)
+                                       : (spec.runs_location.line > 0 ? spec.runs_location.str() + ": " : std::string()) +
+                                             "experiment.runs " + std::to_string(runs_);
+      if (points_ > 1) asked += " x " + std::to_string(points_) + " sweep values = " + std::to_string(jobs) + " runs";
+      throw ConfigError(asked + ": a campaign has at most " + std::to_string(kMaxCampaignRuns) +
+                        " runs (runs x sweep values; each run's metrics are kept for the summary); ask for fewer runs");
+    }
+    jobs_ = static_cast<int>(jobs);
     int threads = options.threads.value_or(graph.threads);
     if (threads < 0) throw ConfigError("--threads: expected an integer >= 0 (0 = all cores), got " + std::to_string(threads));
     if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -120,11 +165,17 @@ class Campaign {
   void mark_needed();
   std::string job_prefix(int point, int run) const;
   fs::path point_directory(int point) const {
-    return g_.sweep ? output_ / sweep_folder_name(point, points_) : output_;
+    return g_.sweep ? root_ / sweep_folder_name(point, points_) : root_;
   }
   void run_job(int job, RunReporter& reporter, Metrics& metrics);
+  /// Runs the campaign into root_ (the staging folder); throws what failed.
+  void execute(ExperimentResult& result);
   std::string resolved_yaml() const;
-  std::string summary_json(const ExperimentResult& result, const std::vector<int>& jobs) const;
+  /// Summary of jobs [first, first + count).
+  std::string summary_json(const ExperimentResult& result, int first, int count) const;
+  /// error.txt of a campaign that did not complete.
+  std::string error_report(const std::string& status, const std::string& message, int run, const std::string& node,
+                           const ExperimentResult& result) const;
 
   template <class Step>
   void guarded(int point, int run, const ResolvedNode& node, Step&& step) const {
@@ -145,7 +196,9 @@ class Campaign {
   ExperimentMode mode_ = ExperimentMode::Single;
   int runs_ = 1, points_ = 1, jobs_ = 1, threads_ = 1;
   std::uint64_t master_seed_ = 0;
-  fs::path output_;
+  fs::path output_;  // as asked for
+  fs::path root_;    // where this campaign writes: beside output_ until it completes
+  std::atomic<int> completed_{0};
   std::vector<bool> needed_;
   ProgressDisplay* display_ = nullptr;
   std::mutex callback_mutex_;
@@ -391,9 +444,16 @@ std::string Campaign::resolved_yaml() const {
     for (const Value& v : g_.sweep->values) emit_value(e, v);
     e << YAML::EndSeq << YAML::EndMap;
   }
+  // Written before the first run: listing every seed of a huge campaign would cost memory and
+  // disk with nothing run yet, and every seed follows from the master seed anyway.
+  const int listed = std::min(runs_, kListedRunSeeds);
   e << YAML::Key << "run_seeds" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int r = 0; r < runs_; ++r) e << run_seed(master_seed_, r);
+  for (int r = 0; r < listed; ++r) e << run_seed(master_seed_, r);
   e << YAML::EndSeq;
+  if (listed < runs_)
+    e << YAML::Key << "run_seeds_listed" << YAML::Value << YAML::DoubleQuoted
+      << "the first " + std::to_string(listed) + " of " + std::to_string(runs_) +
+             "; run r's seed is Random::derive(seed, r)";
   e << YAML::Key << "node_seeds" << YAML::Value
     << YAML::DoubleQuoted << "Random::derive(run_seed, Random::hash(node name))";
   e << YAML::EndMap;
@@ -434,14 +494,18 @@ std::string statistics_json(const std::map<std::string, MetricStatistics>& stati
   return out + (first ? "}" : "\n" + indent + "}");
 }
 
-std::string Campaign::summary_json(const ExperimentResult& result, const std::vector<int>& jobs) const {
+std::string Campaign::summary_json(const ExperimentResult& result, int first, int count) const {
+  auto metrics_of = [&](int job) -> const Metrics* {
+    const std::size_t j = static_cast<std::size_t>(job);
+    return j < result.metrics.size() && result.metrics[j] ? &*result.metrics[j] : nullptr;
+  };
   std::vector<const Metrics*> runs;
-  for (int j : jobs)
-    if (result.metrics[static_cast<std::size_t>(j)]) runs.push_back(&*result.metrics[static_cast<std::size_t>(j)]);
+  for (int j = first; j < first + count; ++j)
+    if (const Metrics* m = metrics_of(j)) runs.push_back(m);
   std::string out = "{\n";
   out += "  \"name\": " + json_string(g_.graph.name) + ",\n";
   out += "  \"mode\": " + json_string(experiment_mode_name(mode_)) + ",\n";
-  out += "  \"runs\": " + std::to_string(jobs.size()) + ",\n";
+  out += "  \"runs\": " + std::to_string(count) + ",\n";
   out += "  \"runs_completed\": " + std::to_string(runs.size()) + ",\n";
   out += "  \"cancelled\": " + std::string(result.cancelled ? "true" : "false") + ",\n";
   out += "  \"seed\": " + std::to_string(master_seed_) + ",\n";
@@ -449,12 +513,12 @@ std::string Campaign::summary_json(const ExperimentResult& result, const std::ve
   out += "  \"wall_time_seconds\": " + format_json_number(result.wall_time_seconds) + ",\n";
   out += "  \"std_definition\": \"sample standard deviation (N - 1) over the runs with a finite value\",\n";
   out += "  \"metrics\": " + statistics_json(metric_statistics(runs), "  ");
-  if (g_.sweep && static_cast<int>(jobs.size()) == jobs_) {
+  if (g_.sweep && count == jobs_) {
     out += ",\n  \"sweep\": [";
     for (int p = 0; p < points_; ++p) {
       std::vector<const Metrics*> point_runs;
       for (int r = 0; r < runs_; ++r)
-        if (const auto& m = result.metrics[static_cast<std::size_t>(p * runs_ + r)]) point_runs.push_back(&*m);
+        if (const Metrics* m = metrics_of(p * runs_ + r)) point_runs.push_back(m);
       out += std::string(p ? "," : "") + "\n    {\"point\": " + std::to_string(p) + ", \"label\": " +
              json_string(g_.sweep->labels[static_cast<std::size_t>(p)]) +
              ", \"folder\": " + json_string(sweep_folder_name(p, points_)) +
@@ -463,44 +527,116 @@ std::string Campaign::summary_json(const ExperimentResult& result, const std::ve
     out += "\n  ]";
   }
   out += ",\n  \"counters\": {";
-  bool first = true;
+  bool first_entry = true;
   for (const auto& [name, value] : result.counters) {
-    out += (first ? "\n    " : ",\n    ") + json_string(name) + ": " + format_json_number(value);
-    first = false;
+    out += (first_entry ? "\n    " : ",\n    ") + json_string(name) + ": " + format_json_number(value);
+    first_entry = false;
   }
-  out += first ? "}" : "\n  }";
+  out += first_entry ? "}" : "\n  }";
   out += ",\n  \"warnings\": [";
-  first = true;
+  first_entry = true;
   for (const std::string& w : result.warnings) {
-    out += (first ? "\n    " : ",\n    ") + json_string(w);
-    first = false;
+    out += (first_entry ? "\n    " : ",\n    ") + json_string(w);
+    first_entry = false;
   }
-  out += first ? "]" : "\n  ]";
+  out += first_entry ? "]" : "\n  ]";
   return out + "\n}\n";
 }
 
-ExperimentResult Campaign::run() {
-  const auto start = std::chrono::steady_clock::now();
-  ExperimentResult result;
-  result.output_directory = output_;
-  result.runs_requested = jobs_;
-  result.metrics.resize(static_cast<std::size_t>(jobs_));
-  for (int j = 0; j < jobs_; ++j)
-    result.labels.push_back(g_.sweep ? g_.sweep->labels[static_cast<std::size_t>(j / runs_)] : std::string());
+std::string Campaign::error_report(const std::string& status, const std::string& message, int run,
+                                   const std::string& node, const ExperimentResult& result) const {
+  std::string out = "status: " + status + "\n";
+  out += "graph: " + (g_.graph.directory / fs::path(g_.graph.file).filename()).string() + "\n";
+  if (run >= 0) out += "run: " + std::to_string(run) + "\n";
+  if (!node.empty()) out += "node: " + node + "\n";
+  out += "message: " + message + "\n";
+  out += "runs_completed: " + std::to_string(completed_.load()) + " of " + std::to_string(jobs_) + "\n";
+  out += "results_folder: " + result.requested_directory.string() + " (left as it was)\n";
+  return out;
+}
 
-  prepare_results_directory(output_);
-  write_text_file(output_ / "graph.yaml", g_.graph.text);
-  write_text_file(output_ / "resolved.yaml", resolved_yaml());
+ExperimentResult Campaign::run() {
+  StagedResultsFolder folder(output_);  // refuses a folder that is not estgraph's before any run
+  root_ = folder.staging();
+  ExperimentResult result;
+  result.requested_directory = folder.target();
+  try {
+    execute(result);
+  } catch (...) {
+    // Keep what the campaign wrote, say why in error.txt, and name both folders in the one
+    // message the caller prints.
+    std::string message = "unknown exception (not derived from std::exception)";
+    int run = -1;
+    std::string node;
+    try {
+      throw;
+    } catch (const RunError& e) {
+      message = e.what();
+      run = e.run();
+      node = e.node();
+    } catch (const std::exception& e) {
+      message = e.what();
+    } catch (...) {
+    }
+    const fs::path kept = folder.keep_incomplete("failed", error_report("failed", message, run, node, result));
+    const std::string note = " (" + folder.target().string() + " left as it was; partial results and error.txt in " +
+                             kept.string() + ")";
+    try {
+      throw;
+    } catch (const RunError& e) {
+      throw RunError(e.what() + note, e.run(), e.node());
+    } catch (const ConfigError& e) {
+      throw ConfigError(e.what() + note);
+    } catch (const std::exception& e) {
+      throw Error(e.what() + note);
+    } catch (...) {
+      throw Error(message + note);
+    }
+  }
+  if (result.cancelled) {
+    result.output_directory = folder.keep_incomplete(
+        "interrupted", error_report("interrupted",
+                                    "interrupted after " + std::to_string(result.runs_completed) + " of " +
+                                        std::to_string(jobs_) + " runs",
+                                    -1, "", result));
+    return result;
+  }
+  folder.commit();
+  result.output_directory = folder.target();
+  return result;
+}
+
+void Campaign::execute(ExperimentResult& result) {
+  const auto start = std::chrono::steady_clock::now();
+  result.runs_requested = jobs_;
+  write_text_file(root_ / "graph.yaml", g_.graph.text);
+  write_text_file(root_ / "resolved.yaml", resolved_yaml());
 
   ProgressDisplay display(jobs_, ProgressDisplay::default_style(options_.quiet));
   display_ = &display;
-  std::vector<std::unique_ptr<RunReporter>> reporters(static_cast<std::size_t>(jobs_));
   std::atomic<int> next{0};
   std::atomic<bool> stop{false};
   std::mutex failure_mutex;
   int failed_job = -1, failures = 0;
   std::exception_ptr failure;
   auto cancelled = [&] { return options_.cancel != nullptr && options_.cancel->load(); };
+
+  // Completed runs are merged in job order (deterministic whatever the schedule); a run that
+  // finishes ahead of an earlier one waits in `pending` (at most about one per thread).
+  std::mutex completion_mutex;
+  std::map<int, std::unique_ptr<RunReporter>> pending;
+  int next_to_merge = 0;
+  std::map<std::pair<std::string, std::string>, std::pair<std::size_t, int>> warning_counts;  // -> (first seen, runs)
+  std::vector<std::pair<std::string, std::string>> warning_order;
+  auto merge = [&](const RunReporter& reporter) {
+    ++result.runs_completed;
+    for (const auto& [name, value] : reporter.counters()) result.counters[name] += value;
+    for (const auto& w : reporter.warnings()) {
+      auto [it, inserted] = warning_counts.try_emplace(w, warning_order.size(), 0);
+      if (inserted) warning_order.push_back(w);
+      ++it->second.second;
+    }
+  };
 
   auto worker = [&] {
     while (!stop.load() && !cancelled()) {
@@ -528,8 +664,18 @@ ExperimentResult Campaign::run() {
         continue;
       }
       if (cancelled()) break;  // the run may have been cut short: do not count it
-      result.metrics[static_cast<std::size_t>(job)] = std::move(metrics);
-      reporters[static_cast<std::size_t>(job)] = std::move(reporter);
+      {
+        std::lock_guard<std::mutex> lock(completion_mutex);
+        const std::size_t j = static_cast<std::size_t>(job);
+        if (result.metrics.size() <= j) result.metrics.resize(j + 1);
+        result.metrics[j] = std::move(metrics);
+        pending.emplace(job, std::move(reporter));
+        for (auto it = pending.begin(); it != pending.end() && it->first == next_to_merge; it = pending.erase(it)) {
+          merge(*it->second);
+          ++next_to_merge;
+        }
+      }
+      ++completed_;
       display.run_finished();
     }
   };
@@ -541,21 +687,11 @@ ExperimentResult Campaign::run() {
     for (std::thread& t : pool) t.join();
   }
   display_ = nullptr;
+  for (const auto& [job, reporter] : pending) merge(*reporter);  // those after a run that did not complete
+  pending.clear();
+  for (std::size_t j = 0; j < result.metrics.size(); ++j)
+    result.labels.push_back(g_.sweep ? g_.sweep->labels[j / static_cast<std::size_t>(runs_)] : std::string());
 
-  // Aggregate in job order (deterministic whatever the schedule).
-  std::map<std::pair<std::string, std::string>, std::pair<std::size_t, int>> warning_counts;  // -> (first seen, runs)
-  std::vector<std::pair<std::string, std::string>> warning_order;
-  for (int j = 0; j < jobs_; ++j) {
-    const auto& reporter = reporters[static_cast<std::size_t>(j)];
-    if (!reporter) continue;
-    ++result.runs_completed;
-    for (const auto& [name, value] : reporter->counters()) result.counters[name] += value;
-    for (const auto& w : reporter->warnings()) {
-      auto [it, inserted] = warning_counts.try_emplace(w, warning_order.size(), 0);
-      if (inserted) warning_order.push_back(w);
-      ++it->second.second;
-    }
-  }
   for (const auto& w : warning_order) {
     const int count = warning_counts[w].second;
     std::string text = "node '" + w.first + "': " + w.second;
@@ -584,12 +720,12 @@ ExperimentResult Campaign::run() {
       if (node.kind != PluginKind::Sink) continue;
       CampaignSummary summary;
       const std::string prefix = node.name + ".";
-      for (int j = 0; j < jobs_; ++j) {
+      for (std::size_t j = 0; j < result.metrics.size(); ++j) {
         Metrics own;
-        for (const auto& [name, value] : *result.metrics[static_cast<std::size_t>(j)])
+        for (const auto& [name, value] : *result.metrics[j])
           if (name.compare(0, prefix.size(), prefix) == 0) own[name.substr(prefix.size())] = value;
         summary.runs.push_back(std::move(own));
-        summary.labels.push_back(result.labels[static_cast<std::size_t>(j)]);
+        summary.labels.push_back(result.labels[j]);
       }
       RunContext context;
       context.node = node.name;
@@ -598,7 +734,7 @@ ExperimentResult Campaign::run() {
       RunReporter reporter;
       context.reporter = &reporter;
       context.cancel = options_.cancel;
-      context.output_directory = output_;
+      context.output_directory = root_;
       try {
         node.library->create_as<Sink>(g_.parameters_at(i, 0))->summarize(summary, context);
       } catch (const std::exception& e) {
@@ -615,46 +751,38 @@ ExperimentResult Campaign::run() {
   }
 
   result.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // Tables: per sweep point and for the whole experiment.
+  // Tables: per sweep point and for the whole experiment (completed runs only).
   std::vector<MetricsRow> all_rows;
-  std::vector<int> all_jobs;
   const std::string sweep_parameter =
       g_.sweep ? g_.nodes[static_cast<std::size_t>(g_.sweep->node)].name + "." + g_.sweep->parameter : std::string();
   for (int p = 0; p < points_; ++p) {
     std::vector<MetricsRow> rows;
-    std::vector<int> jobs;
     for (int r = 0; r < runs_; ++r) {
-      const int j = p * runs_ + r;
-      const auto& m = result.metrics[static_cast<std::size_t>(j)];
-      if (!m) continue;
+      const std::size_t j = static_cast<std::size_t>(p * runs_ + r);
+      if (j >= result.metrics.size() || !result.metrics[j]) continue;
       MetricsRow row;
       row.run = r;
-      row.metrics = &*m;
+      row.metrics = &*result.metrics[j];
       if (g_.sweep) {
         row.sweep_point = p;
         row.sweep_value = g_.sweep->values[static_cast<std::size_t>(p)].to_string();
       }
       rows.push_back(row);
-      jobs.push_back(j);
     }
     if (g_.sweep) {
       std::vector<MetricsRow> plain = rows;
       for (MetricsRow& row : plain) row.sweep_point = -1;
       write_text_file(point_directory(p) / "metrics.csv", metrics_csv(plain));
-      write_text_file(point_directory(p) / "summary.json", summary_json(result, jobs));
+      write_text_file(point_directory(p) / "summary.json", summary_json(result, p * runs_, runs_));
     }
     all_rows.insert(all_rows.end(), rows.begin(), rows.end());
-    all_jobs.insert(all_jobs.end(), jobs.begin(), jobs.end());
   }
-  write_text_file(output_ / "metrics.csv", metrics_csv(all_rows, sweep_parameter));
-  std::vector<int> every_job;
-  for (int j = 0; j < jobs_; ++j) every_job.push_back(j);
-  write_text_file(output_ / "summary.json", summary_json(result, every_job));
+  write_text_file(root_ / "metrics.csv", metrics_csv(all_rows, sweep_parameter));
+  write_text_file(root_ / "summary.json", summary_json(result, 0, jobs_));
 
   display.finish("");
   if (!options_.quiet)
     for (const std::string& w : result.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  return result;
 }
 
 }  // namespace

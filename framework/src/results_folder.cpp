@@ -11,25 +11,6 @@ namespace estgraph::framework {
 
 namespace fs = std::filesystem;
 
-void prepare_results_directory(const fs::path& directory) {
-  std::error_code ec;
-  if (fs::exists(directory, ec)) {
-    if (!fs::is_directory(directory, ec))
-      throw ConfigError("output folder " + directory.string() + " exists and is not a folder");
-    const bool empty = fs::is_empty(directory, ec);
-    if (!empty) {
-      if (!fs::exists(directory / "resolved.yaml", ec))
-        throw ConfigError("output folder " + directory.string() +
-                          " is not empty and holds no previous estgraph results (no resolved.yaml); choose another "
-                          "folder with --out or empty it");
-      for (const fs::directory_entry& entry : fs::directory_iterator(directory, ec)) fs::remove_all(entry.path(), ec);
-      if (ec) throw Error("cannot clear the previous results in " + directory.string() + ": " + ec.message());
-    }
-  }
-  fs::create_directories(directory, ec);
-  if (ec) throw ConfigError("cannot create output folder " + directory.string() + ": " + ec.message());
-}
-
 std::string run_folder_name(int run, int runs) {
   int width = 4;
   for (int r = runs - 1; r >= 10000; r /= 10) ++width;

@@ -46,6 +46,12 @@ CliResult estgraph(const std::string& arguments, const std::string& environment 
 
 std::string good() { return "--plugin-path " + quote((kPlugins / "good").string()); }
 std::string out(const std::string& name) { return "--out " + quote((kWork / name).string()); }
+/// --out for a folder that starts from nothing (with its .failed/.interrupted siblings): a
+/// folder left by an older estgraph has no marker and would be refused.
+std::string fresh_out(const std::string& name) {
+  for (const char* suffix : {"", ".failed", ".interrupted"}) fs::remove_all(kWork / (name + suffix));
+  return out(name);
+}
 
 std::string read(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -251,12 +257,13 @@ TEST(Cli, SetArgumentsAreValidatedLikeTheFile) {
   EXPECT_OUTPUT(r, "--set model\\.q=abc: error: node 'model' \\(model\\.toy_random_walk\\), parameter 'q': expected a real number, got the string 'abc'");
   EXPECT_OUTPUT(r, "--set kf\\.alpah=1: error: node 'kf' \\(filter\\.toy_kalman\\): unknown parameter 'alpah'");
   EXPECT_OUTPUT(r, "4 errors in toy_chain\\.yaml");
-  const CliResult ok = estgraph("run toy_chain.yaml " + good() + " " + out("set") + " --runs 2 --set data.epochs=5 -q");
+  const CliResult ok = estgraph("run toy_chain.yaml " + good() + " " + fresh_out("set") + " --runs 2 --set data.epochs=5 -q");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_NE(read(kWork / "set" / "metrics.csv").find(",5,"), std::string::npos);
 }
 
 TEST(Cli, ThrowingPluginIsReportedByNameAndTheHostSurvives) {
+  fresh_out("throwing");
   for (const char* threads : {"1", "2"}) {
     const CliResult r = estgraph("run throwing.yaml " + good() + " " + out("throwing") + " --threads " + threads);
     EXPECT_EQ(r.exit_code, 1) << r.output;
@@ -266,7 +273,8 @@ TEST(Cli, ThrowingPluginIsReportedByNameAndTheHostSurvives) {
   }
   const CliResult unknown = estgraph("run throwing_unknown.yaml " + good() + " " + out("throwing"));
   EXPECT_EQ(unknown.exit_code, 1);
-  EXPECT_OUTPUT(unknown, "^error: run 2, node 'kf' \\(filter\\.throwing 6\\.6\\.6\\): unknown exception \\(not derived from std::exception\\)\n$");
+  EXPECT_OUTPUT(unknown, "^error: run 2, node 'kf' \\(filter\\.throwing 6\\.6\\.6\\): unknown exception \\(not derived from std::exception\\) "
+                         "\\(/\\S+/throwing left as it was; partial results and error\\.txt in /\\S+/throwing\\.failed\\)\n$");
   expect_invalid("throwing_constructor.yaml",
                  "^throwing_constructor\\.yaml:6:10: error: node 'kf' \\(filter\\.throwing 6\\.6\\.6\\) could not be "
                  "created: deliberate failure");
@@ -282,15 +290,15 @@ TEST(Cli, RefusesToOverwriteAForeignFolder) {
 }
 
 void expect_identical_campaigns(const std::string& graph, const std::string& name, const std::string& extra) {
-  const CliResult one = estgraph("run " + graph + " " + extra + " " + out(name + "_1") + " --threads 1");
-  const CliResult two = estgraph("run " + graph + " " + extra + " " + out(name + "_2") + " --threads 2");
+  const CliResult one = estgraph("run " + graph + " " + extra + " " + fresh_out(name + "_1") + " --threads 1");
+  const CliResult two = estgraph("run " + graph + " " + extra + " " + fresh_out(name + "_2") + " --threads 2");
   ASSERT_EQ(one.exit_code, 0) << one.output;
   ASSERT_EQ(two.exit_code, 0) << two.output;
   EXPECT_OUTPUT(one, "wrote /\\S+: 20 runs in ");
   std::map<std::string, std::string> a, b;
   for (const auto& [root, files] : {std::pair{kWork / (name + "_1"), &a}, std::pair{kWork / (name + "_2"), &b}})
     for (const auto& e : fs::recursive_directory_iterator(root))
-      if (e.is_regular_file() && e.path().filename() != "summary.json")
+      if (e.is_regular_file() && e.path().filename() != "summary.json" && e.path().filename() != ".estgraph-results")
         (*files)[fs::relative(e.path(), root).string()] = read(e.path());
   EXPECT_GE(a.size(), 20u * 2u + 3u);
   ASSERT_EQ(a.size(), b.size());
@@ -310,6 +318,83 @@ TEST(Cli, LinearGaussianExampleIsByteIdenticalWithOneAndTwoThreads) {
   if (!fs::exists(config)) GTEST_SKIP() << config << " not in this tree";
   expect_identical_campaigns(quote(config.string()), "linear_gaussian", "--runs 20");
   EXPECT_TRUE(fs::exists(kWork / "linear_gaussian_1" / "runs" / "run-0019"));
+}
+
+// ---- issue 10: bad command lines and results folders ---------------------------------------
+
+/// Every file under `root`: relative path -> content (folders as "<folder>").
+std::map<std::string, std::string> tree(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  if (!fs::exists(root)) return files;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    files[fs::relative(e.path(), root).string()] = e.is_directory() ? "<folder>" : read(e.path());
+  return files;
+}
+
+TEST(Cli, SeedMustBeANonNegativeIntegerLikeInTheGraph) {
+  for (const std::string& seed : {"--seed -5", "--seed=-5", "--seed 1e3", "--seed -0x1"}) {
+    const CliResult r = estgraph("run toy_chain.yaml " + good() + " " + fresh_out("seed") + " " + seed);
+    EXPECT_EQ(r.exit_code, 2) << seed << "\n" << r.output;
+    EXPECT_OUTPUT(r, "^error: --seed: expected an integer >= 0, got " + seed.substr(7) + " \\(see 'estgraph --help'\\)\n$");
+    EXPECT_FALSE(fs::exists(kWork / "seed")) << seed;
+  }
+  const CliResult large = estgraph("run toy_chain.yaml " + good() + " " + fresh_out("seed") + " --seed 18446744073709551616");
+  EXPECT_EQ(large.exit_code, 2);
+  EXPECT_OUTPUT(large, "^error: --seed: 18446744073709551616 is too large \\(at most 18446744073709551615\\)");
+  const CliResult ok = estgraph("run toy_chain.yaml " + good() + " " + fresh_out("seed") + " --runs 1 -q --seed 18446744073709551615");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(read(kWork / "seed" / "resolved.yaml").find("seed: 18446744073709551615"), std::string::npos);
+}
+
+TEST(Cli, RunsOnAModeSingleGraphIsAnError) {
+  const CliResult r = estgraph("run single.yaml " + good() + " " + fresh_out("single") + " --runs 3");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_OUTPUT(r, "^error: --runs 3: the graph sets experiment\\.mode: single \\(single\\.yaml:11:9\\), which runs "
+                   "exactly once; set mode: monte_carlo in the graph to run a campaign of 3 runs\n$");
+  EXPECT_FALSE(fs::exists(kWork / "single"));
+}
+
+TEST(Cli, AHugeRunCountIsRefusedBeforeAnythingIsAllocatedOrWritten) {
+  const CliResult r = estgraph("run toy_chain.yaml " + good() + " " + fresh_out("huge") + " --runs 100000000");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_OUTPUT(r, "^error: --runs 100000000: a campaign has at most 10000000 runs \\(runs x sweep values; each run's "
+                   "metrics are kept for the summary\\); ask for fewer runs\n$");
+  EXPECT_FALSE(fs::exists(kWork / "huge"));
+}
+
+TEST(Cli, AFolderHoldingAResolvedYamlIsNotEmptied) {
+  fresh_out("has_resolved");
+  const fs::path folder = kWork / "has_resolved";
+  fs::create_directories(folder / "chapters");
+  std::ofstream(folder / "resolved.yaml") << "";
+  std::ofstream(folder / "thesis.tex") << "precious";
+  std::ofstream(folder / "chapters" / "one.tex") << "chapter";
+  const auto before = tree(folder);
+  const CliResult r = estgraph("run toy_chain.yaml " + good() + " " + out("has_resolved"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_OUTPUT(r, "^error: output folder /\\S+/has_resolved is not empty and holds no previous estgraph results \\(no "
+                   "\\.estgraph-results marker; its resolved\\.yaml may come from an estgraph older than the marker, or "
+                   "not from estgraph\\): estgraph never deletes files it did not write; choose another folder with "
+                   "--out, or move its contents away\n$");
+  EXPECT_EQ(tree(folder), before);
+}
+
+TEST(Cli, AFailedRerunKeepsThePreviousResultsAndSaysWhereTheFailedOneIs) {
+  const CliResult first = estgraph("run toy_chain.yaml " + good() + " " + fresh_out("rerun") + " --runs 3 -q");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const auto before = tree(kWork / "rerun");
+  const CliResult failed = estgraph("run throwing.yaml " + good() + " " + out("rerun"));
+  EXPECT_EQ(failed.exit_code, 1);
+  EXPECT_OUTPUT(failed, "^error: run 3, node 'kf' \\(filter\\.throwing 6\\.6\\.6\\): deliberate failure in run 3: "
+                        "covariance not positive definite at epoch 7 \\(/\\S+/rerun left as it was; partial results "
+                        "and error\\.txt in /\\S+/rerun\\.failed\\)\n$");
+  EXPECT_EQ(tree(kWork / "rerun"), before);
+  EXPECT_NE(read(kWork / "rerun.failed" / "error.txt").find("\nrun: 3\nnode: kf\n"), std::string::npos);
+  // And a good rerun still replaces estgraph's own results.
+  const CliResult again = estgraph("run toy_chain.yaml " + good() + " " + out("rerun") + " --runs 2 -q");
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_FALSE(fs::exists(kWork / "rerun" / "runs" / "run-0002"));
+  EXPECT_TRUE(fs::exists(kWork / "rerun" / "runs" / "run-0001" / "kf.csv"));
 }
 
 }  // namespace

@@ -41,6 +41,9 @@ std::map<std::string, std::string> tree(const fs::path& root) {
 }
 
 fw::RunOptions options(const std::string& out, int threads) {
+  // Each test starts from nothing (a folder left by an older estgraph has no marker and would
+  // be refused); reruns into estgraph's own folders are tested in results_folder_safety_test.
+  for (const char* suffix : {"", ".failed", ".interrupted"}) fs::remove_all(kWork / (out + suffix));
   fw::RunOptions o;
   o.output_directory = kWork / out;
   o.threads = threads;
@@ -65,6 +68,8 @@ TEST(Runner, TwentyRunCampaignIsBitIdenticalWithOneAndTwoThreads) {
   auto a = tree(kWork / "det_1"), b = tree(kWork / "det_2");
   a.erase("summary.json");  // holds the wall time and thread count
   b.erase("summary.json");
+  a.erase(".estgraph-results");  // records summary.json's size
+  b.erase(".estgraph-results");
   // graph, resolved, metrics.csv, campaign.txt + per run: metrics.json and 2 CSVs
   EXPECT_EQ(a.size(), 4u + 20u * 3u);
   EXPECT_EQ(a.size() + 1, b.size() + 1);
@@ -218,9 +223,11 @@ TEST(Runner, APluginThatThrowsIsReportedByNameAndRunIndex) {
       fw::run_experiment(kGraphs / "throwing.yaml", options("throwing_" + std::to_string(threads), threads));
       FAIL() << "no exception";
     } catch (const fw::RunError& e) {
+      const fs::path out = kWork / ("throwing_" + std::to_string(threads));
       EXPECT_EQ(std::string(e.what()),
                 "run 3, node 'kf' (filter.throwing 6.6.6): deliberate failure in run 3: covariance not positive "
-                "definite at epoch 7")
+                "definite at epoch 7 (" + out.string() + " left as it was; partial results and error.txt in " +
+                    out.string() + ".failed)")
           << threads;
       EXPECT_EQ(e.run(), 3);
       EXPECT_EQ(e.node(), "kf");
@@ -230,7 +237,8 @@ TEST(Runner, APluginThatThrowsIsReportedByNameAndRunIndex) {
     fw::run_experiment(kGraphs / "throwing_unknown.yaml", options("throwing_unknown", 2));
     FAIL() << "no exception";
   } catch (const fw::RunError& e) {
-    EXPECT_EQ(std::string(e.what()),
+    const std::string what = e.what();
+    EXPECT_EQ(what.substr(0, what.find(" (/")),
               "run 2, node 'kf' (filter.throwing 6.6.6): unknown exception (not derived from std::exception)");
   }
   // The host is still usable afterwards.
@@ -255,7 +263,10 @@ TEST(Runner, CancelledCampaignStopsAndSaysSo) {
   const fw::ExperimentResult r = fw::run_experiment(kGraphs / "toy_chain.yaml", o);
   EXPECT_TRUE(r.cancelled);
   EXPECT_EQ(r.runs_completed, 0);
-  EXPECT_NE(read(kWork / "cancelled" / "summary.json").find("\"cancelled\": true"), std::string::npos);
+  // An interrupted campaign does not take the results folder's place.
+  EXPECT_EQ(r.output_directory, kWork / "cancelled.interrupted");
+  EXPECT_FALSE(fs::exists(kWork / "cancelled"));
+  EXPECT_NE(read(kWork / "cancelled.interrupted" / "summary.json").find("\"cancelled\": true"), std::string::npos);
 }
 
 TEST(Runner, InvalidGraphsThrowGraphErrorWithEveryDiagnostic) {

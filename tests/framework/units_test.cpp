@@ -14,6 +14,8 @@
 #include "estgraph/framework/progress_display.hpp"
 #include "estgraph/framework/run_reporter.hpp"
 #include "estgraph/framework/results_folder.hpp"
+#include "estgraph/framework/results_marker.hpp"
+#include "estgraph/framework/staged_results_folder.hpp"
 #include "estgraph/framework/yaml_value.hpp"
 #include "estgraph/random.hpp"
 
@@ -251,19 +253,30 @@ TEST(ResultsFolder, CsvJsonAndStatistics) {
 }
 
 TEST(ResultsFolder, RefusesToClobberForeignFolders) {
+  // Was: a folder holding a resolved.yaml counted as estgraph's and was emptied. Only the
+  // marker estgraph writes counts now (results_folder_safety_test.cpp has the full story).
   namespace fs = std::filesystem;
   const fs::path base = fs::path(ESTGRAPH_TEST_WORK_DIR) / "units_results_folder";
   fs::remove_all(base);
   fs::create_directories(base / "foreign");
   std::ofstream(base / "foreign" / "thesis.tex") << "precious";
-  EXPECT_THROW(fw::prepare_results_directory(base / "foreign"), estgraph::ConfigError);
+  EXPECT_THROW(fw::check_replaceable_results_folder(base / "foreign"), estgraph::ConfigError);
   EXPECT_TRUE(fs::exists(base / "foreign" / "thesis.tex"));
   fs::create_directories(base / "previous" / "runs");
   std::ofstream(base / "previous" / "resolved.yaml") << "x: 1";
-  fw::prepare_results_directory(base / "previous");
-  EXPECT_TRUE(fs::is_empty(base / "previous"));
-  fw::prepare_results_directory(base / "new" / "nested");
-  EXPECT_TRUE(fs::is_directory(base / "new" / "nested"));
+  EXPECT_THROW(fw::check_replaceable_results_folder(base / "previous"), estgraph::ConfigError);
+  EXPECT_TRUE(fs::exists(base / "previous" / "resolved.yaml"));
+  fw::write_results_marker(base / "previous", "complete");  // now it is estgraph's
+  fw::check_replaceable_results_folder(base / "previous");
+  {
+    fw::StagedResultsFolder folder(base / "new" / "nested");
+    EXPECT_TRUE(fs::is_directory(folder.staging()));
+    EXPECT_FALSE(fs::exists(base / "new" / "nested"));  // not before the campaign succeeds
+    std::ofstream(folder.staging() / "metrics.csv") << "run\n";
+    folder.commit();
+  }
+  EXPECT_TRUE(fs::is_regular_file(base / "new" / "nested" / "metrics.csv"));
+  EXPECT_EQ(fw::results_marker_state(base / "new" / "nested"), "complete");
 }
 
 TEST(Seeds, FollowTheDocumentedDerivation) {

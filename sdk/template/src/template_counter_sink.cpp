@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <estgraph/error.hpp>
+#include <estgraph/output_file.hpp>
 #include <fstream>
 
 namespace estgraph_template {
@@ -37,7 +38,8 @@ void TemplateCounterSink::consume(const std::vector<estgraph::ChainResult>& inpu
     if (chain.filter != nullptr) metrics[chain.node + ".log_likelihood"] = chain.filter->log_likelihood;
     if (measurements == 0) context.warning("input '" + chain.node + "' has no measurements");
     if (!write_files_) continue;
-    const auto path = context.output_directory / (chain.node + file_suffix_);
+    // output_file() refuses a name (or a planted link) that would lead out of the run's folder.
+    const auto path = estgraph::output_file(context, chain.node + file_suffix_);
     std::ofstream out(path);
     out << "epoch,time[s],measurements\n";
     char line[96];
@@ -51,7 +53,7 @@ void TemplateCounterSink::consume(const std::vector<estgraph::ChainResult>& inpu
 
 void TemplateCounterSink::summarize(const estgraph::CampaignSummary& summary, const estgraph::RunContext& context) {
   // Called once after all runs with every run's metrics (as this sink reported them).
-  std::ofstream out(context.output_directory / "counter_campaign.csv");
+  std::ofstream out(estgraph::output_file(context, "counter_campaign.csv"));
   out << "run,label,metric,value\n";
   for (std::size_t run = 0; run < summary.runs.size(); ++run)
     for (const auto& [name, value] : summary.runs[run])

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <estgraph/error.hpp>
+#include <estgraph/output_file.hpp>
 #include <estgraph/plugin.hpp>
 #include <estgraph/sink.hpp>
 #include <fstream>
@@ -29,12 +30,15 @@ class ToyCsvSink : public estgraph::Sink {
   explicit ToyCsvSink(const estgraph::Parameters& p) : prefix_(p.string("prefix")), reference_(p.string("reference")) {
     if (!reference_.empty() && !std::ifstream(reference_))
       p.fail("reference", "file not found: " + reference_);
+    // The prefix comes from the graph: it must not lead out of the run's folder.
+    const std::string problem = estgraph::output_name_problem(prefix_ + "campaign.txt");
+    if (!problem.empty()) p.fail("prefix", "'" + prefix_ + "' cannot start a file name: " + problem);
   }
 
   void consume(const std::vector<estgraph::ChainResult>& inputs, const estgraph::RunContext& context,
                estgraph::Metrics& metrics) override {
     for (const estgraph::ChainResult& c : inputs) {
-      std::ofstream out(context.output_directory / (prefix_ + c.node + ".csv"));
+      std::ofstream out(estgraph::output_file(context, prefix_ + c.node + ".csv"));
       if (!out) throw estgraph::Error("sink.toy_csv: cannot write in " + context.output_directory.string());
       if (c.filter != nullptr) {
         const estgraph::FilterResult& f = *c.filter;
@@ -72,7 +76,7 @@ class ToyCsvSink : public estgraph::Sink {
   }
 
   void summarize(const estgraph::CampaignSummary& summary, const estgraph::RunContext& context) override {
-    std::ofstream out(context.output_directory / (prefix_ + "campaign.txt"));
+    std::ofstream out(estgraph::output_file(context, prefix_ + "campaign.txt"));
     out << "runs " << summary.runs.size() << "\n";
     for (std::size_t i = 0; i < summary.runs.size(); ++i)
       out << i << " " << summary.labels[i] << " " << summary.runs[i].size() << "\n";

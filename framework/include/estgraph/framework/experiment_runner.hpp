@@ -10,8 +10,13 @@
 /// same run seeds (common random numbers), so differences between points are not noise.
 ///
 /// Failures: any exception leaving a plugin is caught at the host boundary and rethrown once
-/// as RunError "run 3, node 'kf' (filter.bad 1.0.0): <message>" (the failed run of lowest
-/// index); no new runs start after a failure.
+/// as RunError "run 3, node 'kf' (filter.bad 1.0.0): <message> (<folder> left as it was;
+/// partial results and error.txt in <folder>.failed)" (the failed run of lowest index); no
+/// new runs start after a failure. The results folder is replaced only by a campaign that
+/// completed (staged_results_folder.hpp).
+///
+/// Memory: what the host keeps per campaign (metrics, the table rows) grows with the runs
+/// completed, not with the runs requested; a campaign has at most kMaxCampaignRuns runs.
 
 #include <atomic>
 #include <cstdint>
@@ -28,9 +33,14 @@
 
 namespace estgraph::framework {
 
+/// Most runs (runs x sweep values) in one campaign: each run's metrics stay in memory for the
+/// summary and the sinks' campaign figures.
+inline constexpr int kMaxCampaignRuns = 10'000'000;
+
 struct RunOptions {
   std::filesystem::path output_directory;  ///< empty: the graph's outputs.directory (relative to the working dir)
-  std::optional<int> runs;                 ///< overrides experiment.runs (> 1 implies monte_carlo)
+  std::optional<int> runs;                 ///< overrides experiment.runs (> 1 implies monte_carlo; refused
+                                           ///< if the graph says mode: single)
   std::optional<int> threads;              ///< overrides experiment.threads; 0 = all cores
   std::optional<std::uint64_t> seed;       ///< overrides experiment.seed
   std::vector<std::string> sets;           ///< "node.param=value" (value in YAML)
@@ -45,12 +55,17 @@ struct RunOptions {
 };
 
 struct ExperimentResult {
+  /// Where the results are: the requested folder, or for a cancelled campaign
+  /// <folder>.interrupted (with error.txt), the requested folder left as it was.
   std::filesystem::path output_directory;
+  std::filesystem::path requested_directory;  ///< the results folder asked for (absolute)
   int runs_requested = 0;  ///< runs × sweep points
   int runs_completed = 0;
   bool cancelled = false;
-  std::vector<std::optional<Metrics>> metrics;  ///< per job (sweep point major, then run); empty if not completed
-  std::vector<std::string> labels;              ///< per job: sweep label or ""
+  /// Per job started (sweep point major, then run): all runs_requested of them after a
+  /// complete campaign, fewer after a cancelled one; empty if the job did not complete.
+  std::vector<std::optional<Metrics>> metrics;
+  std::vector<std::string> labels;              ///< per entry of metrics: sweep label or ""
   /// "node 'kf': message (in 3 of 20 runs)", each distinct warning once.
   std::vector<std::string> warnings;
   std::map<std::string, double> counters;       ///< "node.counter" summed over runs

@@ -2,6 +2,7 @@
 /// \file results_folder.hpp
 /// Layout and writers of an experiment's results folder:
 ///
+///     <out>/.estgraph-results  estgraph's marker: what it wrote here (results_marker.hpp)
 ///     <out>/graph.yaml        the graph file verbatim
 ///     <out>/resolved.yaml     per node: plugin, version, library, every parameter (incl.
 ///                             defaults); experiment settings; the per-run seeds
@@ -12,8 +13,12 @@
 ///     <out>/runs/run-0000/    each run's sink files + metrics.json
 ///     <out>/sweep-00/...      with a sweep: runs/, metrics.csv, summary.json per value
 ///
-/// Everything except summary.json's timing is a function of the graph and the seeds alone,
-/// so the folder is byte-identical whatever the number of threads.
+/// A campaign is written beside <out> and moved into place when it succeeds
+/// (staged_results_folder.hpp); a failed one goes to <out>.failed with an error.txt.
+///
+/// Everything except summary.json's timing (and the marker's record of summary.json's size)
+/// is a function of the graph and the seeds alone, so the folder is byte-identical whatever
+/// the number of threads.
 
 #include <filesystem>
 #include <map>
@@ -23,11 +28,6 @@
 #include "estgraph/sink.hpp"
 
 namespace estgraph::framework {
-
-/// Creates `directory`, or empties it if it holds a previous estgraph result (it has a
-/// resolved.yaml). Throws ConfigError for a non-empty folder that is not a results folder
-/// (estgraph never deletes files it did not write) or one that cannot be created.
-void prepare_results_directory(const std::filesystem::path& directory);
 
 /// "run-0042" (at least 4 digits).
 std::string run_folder_name(int run, int runs);

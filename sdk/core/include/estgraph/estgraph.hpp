@@ -6,6 +6,7 @@
 #include "estgraph/filter.hpp"
 #include "estgraph/learner.hpp"
 #include "estgraph/model.hpp"
+#include "estgraph/output_file.hpp"
 #include "estgraph/parameter_schema.hpp"
 #include "estgraph/parameters.hpp"
 #include "estgraph/plugin.hpp"
