@@ -13,6 +13,7 @@
 namespace allocation_counter {
 inline std::atomic<bool> counting{false};
 inline std::atomic<long> allocations{0};
+inline std::atomic<long long> bytes{0};  ///< requested by the allocations counted (frees not subtracted)
 }  // namespace allocation_counter
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -30,7 +31,10 @@ inline const int hooks_installed = __sanitizer_install_malloc_and_free_hooks(cou
 extern "C" void* __libc_malloc(std::size_t size);
 
 extern "C" void* malloc(std::size_t size) {
-  if (allocation_counter::counting.load(std::memory_order_relaxed)) allocation_counter::allocations.fetch_add(1);
+  if (allocation_counter::counting.load(std::memory_order_relaxed)) {
+    allocation_counter::allocations.fetch_add(1);
+    allocation_counter::bytes.fetch_add(static_cast<long long>(size));
+  }
   return __libc_malloc(size);
 }
 #endif
