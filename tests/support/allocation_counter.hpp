@@ -20,8 +20,11 @@ inline std::atomic<long long> bytes{0};  ///< requested by the allocations count
 #include <sanitizer/allocator_interface.h>
 
 namespace allocation_counter {
-inline void count_allocation(const volatile void*, std::size_t) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
+inline void count_allocation(const volatile void*, std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) {
+    allocations.fetch_add(1);
+    bytes.fetch_add(static_cast<long long>(size));
+  }
 }
 inline void ignore_free(const volatile void*) {}
 inline const int hooks_installed = __sanitizer_install_malloc_and_free_hooks(count_allocation, ignore_free);
