@@ -44,6 +44,7 @@ Parameters make_parameters(const PluginManifest& manifest, std::map<std::string,
 std::filesystem::path temporary(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / "estgraph_navigation_tests";
   std::filesystem::create_directories(dir);
+  std::filesystem::remove_all(dir / name);  // this test's own folder, from an earlier run
   return dir / name;
 }
 

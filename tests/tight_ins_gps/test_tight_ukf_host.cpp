@@ -7,6 +7,8 @@
 // on it checks the whole chain source -> model -> filter.ukf -> smoother.urts as shipped.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <mutex>
 
 #include "consistency_campaign.hpp"
@@ -39,6 +41,7 @@ TEST(TightUkfHost, ExampleGraphIsConsistentOverTenRuns) {
   options.threads = 2;
   options.quiet = true;
   options.output_directory = std::string(TIGHT_INS_GPS_OUTPUT_DIR) + "/host_tight_ukf_true_bias";
+  std::filesystem::remove_all(options.output_directory);  // this test's own folder
   estgraph::testing::CampaignAccumulator accumulator;
   std::mutex mutex;
   int chains = 0;
