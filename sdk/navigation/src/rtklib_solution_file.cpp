@@ -84,6 +84,12 @@ RtklibSolution read_rtklib_solution(const std::string& path) {
     if (fields.size() >= 10) {
       for (int k = 0; k < 3; ++k) parse_double(fields[static_cast<std::size_t>(7 + k)], fix.sigma(k));
     }
+    if (fields.size() >= 18) {
+      for (int k = 0; k < 3; ++k) parse_double(fields[static_cast<std::size_t>(15 + k)], fix.v_neu(k));
+    }
+    if (fields.size() >= 21) {
+      for (int k = 0; k < 3; ++k) parse_double(fields[static_cast<std::size_t>(18 + k)], fix.sigma_v(k));
+    }
     if (!solution.fixes.empty() && !(solution.fixes.back().time < fix.time)) {
       file.fail("solutions in increasing time order", fields[0] + " " + fields[1]);
     }

@@ -23,6 +23,10 @@ struct PositionFix {
   int satellites = 0;  ///< ns
   /// The file's sdn/sde/sdu (llh files) or sdx/sdy/sdz (xyz files), m; NaN when absent.
   Eigen::Vector3d sigma = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  /// Velocity vn/ve/vu (m/s) and its sdvn/sdve/sdvu of the columns after `ratio` (demo5 and
+  /// later write them); NaN when absent.
+  Eigen::Vector3d v_neu = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector3d sigma_v = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 struct RtklibSolution {

@@ -1,0 +1,17 @@
+# Real sensor data (issue 11): the IMU text reader, RTKLIB time tags, the initial alignment,
+# source.ins_gnss_files (compiled in) on tests/data/drive-0708 and walk-0827.
+set(INS_GNSS_FILES_DIR ${PROJECT_SOURCE_DIR}/plugins/source/ins_gnss_files)
+add_executable(test_imu_text_file test_imu_text_file.cpp)
+target_link_libraries(test_imu_text_file PRIVATE estgraph_navigation GTest::gtest_main)
+target_compile_definitions(test_imu_text_file PRIVATE ESTGRAPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_imu_text_file)
+
+add_executable(test_initial_alignment test_initial_alignment.cpp)
+target_link_libraries(test_initial_alignment PRIVATE estgraph_navigation GTest::gtest_main)
+gtest_discover_tests(test_initial_alignment)
+
+add_executable(test_ins_gnss_files_source test_ins_gnss_files_source.cpp ${INS_GNSS_FILES_DIR}/ins_gnss_files_source.cpp)
+target_include_directories(test_ins_gnss_files_source PRIVATE ${INS_GNSS_FILES_DIR})
+target_link_libraries(test_ins_gnss_files_source PRIVATE estgraph_navigation GTest::gtest_main)
+target_compile_definitions(test_ins_gnss_files_source PRIVATE ESTGRAPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_ins_gnss_files_source DISCOVERY_TIMEOUT 60)
