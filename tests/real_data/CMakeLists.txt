@@ -15,3 +15,13 @@ target_include_directories(test_ins_gnss_files_source PRIVATE ${INS_GNSS_FILES_D
 target_link_libraries(test_ins_gnss_files_source PRIVATE estgraph_navigation GTest::gtest_main)
 target_compile_definitions(test_ins_gnss_files_source PRIVATE ESTGRAPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_ins_gnss_files_source DISCOVERY_TIMEOUT 60)
+
+# model.loose_ins_gps (compiled in) on the drive-0708 data set: relinearize() = fresh bind bit
+# for bit, the position Jacobian against central differences, outage windows.
+set(LOOSE_INS_GPS_DIR ${PROJECT_SOURCE_DIR}/plugins/model/loose_ins_gps)
+add_executable(test_loose_ins_gps_model test_loose_ins_gps_model.cpp
+  ${LOOSE_INS_GPS_DIR}/loose_ins_gps_model.cpp ${INS_GNSS_FILES_DIR}/ins_gnss_files_source.cpp)
+target_include_directories(test_loose_ins_gps_model PRIVATE ${LOOSE_INS_GPS_DIR} ${INS_GNSS_FILES_DIR})
+target_link_libraries(test_loose_ins_gps_model PRIVATE estgraph_navigation GTest::gtest_main)
+target_compile_definitions(test_loose_ins_gps_model PRIVATE ESTGRAPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_loose_ins_gps_model DISCOVERY_TIMEOUT 60)

@@ -10,6 +10,8 @@
 #include "estgraph/navigation/imu_sample.hpp"
 #include "estgraph/navigation/ins_data_set.hpp"
 #include "estgraph/navigation/ins_error_discretization.hpp"
+#include "estgraph/navigation/ins_error_state_linearizer.hpp"
+#include "estgraph/navigation/ins_model_parameters.hpp"
 #include "estgraph/navigation/ins_linearization_cache.hpp"
 #include "estgraph/navigation/ins_navigation_error.hpp"
 #include "estgraph/navigation/pseudorange_measurement.hpp"
@@ -28,106 +30,14 @@ constexpr int kInsStates = nav::InsErrorIndex::size;
 constexpr double kDefaultClockBiasPsd = 0.01;   // m²/s
 constexpr double kDefaultClockDriftPsd = 0.04;  // m²/s³
 
-std::optional<double> optional_real(const Parameters& params, const std::string& name, bool positive) {
-  if (!params.has(name)) return std::nullopt;
-  const double value = params.real(name);
-  if (!std::isfinite(value) || (positive ? !(value > 0.0) : !(value >= 0.0)))
-    params.fail(name, std::string("must be finite and ") + (positive ? "> 0" : ">= 0"));
-  return value;
-}
+using nav::ins_model::optional_real;
+using nav::ins_model::optional_sigma3;
+using nav::ins_model::parameter_vector;
+using nav::ins_model::vector3_attribute;
 
-std::optional<Eigen::Vector3d> optional_sigma3(const Parameters& params, const std::string& name) {
-  if (!params.has(name)) return std::nullopt;
-  const Eigen::VectorXd v = params.vector(name);
-  Eigen::Vector3d out;
-  if (v.size() == 1) {
-    out.setConstant(v(0));
-  } else if (v.size() == 3) {
-    out = v;
-  } else {
-    params.fail(name, "must be one number (all axes) or a list of 3 (north, east, down)");
-  }
-  if (!out.allFinite() || !(out.array() > 0.0).all()) params.fail(name, "every sigma must be finite and > 0");
-  return out;
-}
-
-Eigen::VectorXd parameter_vector(const Parameters& params, const std::string& name) {
-  Eigen::VectorXd v = params.vector(name);
-  if (v.size() != TightInsGpsModel::kParameterDimension)
-    params.fail(name, "must have 6 entries [b_a x, y, z (m/s^2), b_g x, y, z (rad/s)], got " +
-                          std::to_string(v.size()));
-  if (!v.allFinite()) params.fail(name, "every entry must be finite");
-  return v;
-}
-
-const Value* find_attribute(const DataSet& data, const std::string& name) {
-  auto it = data.attributes.find(name);
-  return it == data.attributes.end() ? nullptr : &it->second;
-}
-
-// A positive real from the parameters, else the data set's attribute, else `fallback` (when
-// given), else a DataError naming both.
 double resolve(const std::optional<double>& given, const DataSet& data, const std::string& attribute,
                const std::string& node, const std::string& parameter, std::optional<double> fallback) {
-  if (given) return *given;
-  if (const Value* value = find_attribute(data, attribute)) {
-    double x = 0.0;
-    try {
-      x = value->as_real();
-    } catch (const ConfigError& e) {
-      throw DataError("data set '" + data.name + "', attribute '" + attribute + "': " + e.what());
-    }
-    if (!std::isfinite(x) || x < 0.0)
-      throw DataError("data set '" + data.name + "', attribute '" + attribute + "' must be >= 0, got " +
-                      std::to_string(x));
-    return x;
-  }
-  if (fallback) return *fallback;
-  throw DataError("node '" + node + "' (model.tight_ins_gps): parameter '" + parameter +
-                  "' is not set and data set '" + data.name + "' has no attribute '" + attribute +
-                  "' to take it from; set the parameter");
-}
-
-std::optional<Eigen::Vector3d> vector3_attribute(const DataSet& data, const std::string& name) {
-  const Value* value = find_attribute(data, name);
-  if (value == nullptr) return std::nullopt;
-  Eigen::VectorXd v;
-  try {
-    v = value->as_vector();
-  } catch (const ConfigError& e) {
-    throw DataError("data set '" + data.name + "', attribute '" + name + "': " + e.what());
-  }
-  if (v.size() != 3 || !v.allFinite())
-    throw DataError("data set '" + data.name + "', attribute '" + name + "' must be 3 finite numbers");
-  return Eigen::Vector3d(v);
-}
-
-// Navigation state at time t between rows sorted by time: position and velocity linear,
-// attitude by slerp. `cursor` advances monotonically (epochs are increasing).
-template <typename Rows, typename StateOf>
-nav::NavigationState state_at(const Rows& rows, StateOf state_of, double t, std::size_t& cursor,
-                              const std::string& what) {
-  const double first = state_of(rows.front()).time;
-  const double last = state_of(rows.back()).time;
-  if (t < first - kTimeTolerance || t > last + kTimeTolerance) {
-    std::ostringstream message;
-    message.precision(12);
-    message << what << ": epoch time " << t << " s lies outside [" << first << ", " << last << "] s";
-    throw DataError(message.str());
-  }
-  while (cursor + 1 < rows.size() && state_of(rows[cursor + 1]).time <= t + kTimeTolerance) ++cursor;
-  const nav::NavigationState& a = state_of(rows[cursor]);
-  if (std::abs(a.time - t) <= kTimeTolerance || cursor + 1 == rows.size()) return a;
-  const nav::NavigationState& b = state_of(rows[cursor + 1]);
-  const double alpha = (t - a.time) / (b.time - a.time);
-  nav::NavigationState s;
-  s.time = t;
-  s.latitude = a.latitude + alpha * (b.latitude - a.latitude);
-  s.longitude = a.longitude + alpha * (b.longitude - a.longitude);
-  s.height = a.height + alpha * (b.height - a.height);
-  s.v_n = a.v_n + alpha * (b.v_n - a.v_n);
-  s.q_b_n = a.q_b_n.slerp(alpha, b.q_b_n);
-  return s;
+  return nav::ins_model::resolve(given, data, attribute, node, parameter, fallback, "model.tight_ins_gps");
 }
 
 void check_epoch_index(int t, int T, const char* what, bool allow_zero = false) {
@@ -260,9 +170,7 @@ void TightInsGpsModel::relinearize(const Eigen::VectorXd& theta_reference) {
 }
 
 void TightInsGpsModel::linearize(const DataSetPtr& data, const Eigen::VectorXd& theta_reference) {
-  std::shared_ptr<const nav::InsLinearization> linearization = nav::InsLinearizationCache::instance().find_or_compute(
-      data, imu_noise_, theta_reference,
-      [&](nav::InsLinearization& out) { mechanise_and_discretise(theta_reference, out); });
+  std::shared_ptr<const nav::InsLinearization> linearization = linearizer_.linearize(data, theta_reference);
   apply(*linearization, theta_reference);
   linearization_ = std::move(linearization);
   linearization_point_ = theta_reference;
@@ -292,16 +200,14 @@ void TightInsGpsModel::read(const DataSet& d) {
                       : pseudorange_sigma_.value_or(1.0);
   if (!(pseudorange_sigma > 0.0)) throw DataError(what + ": the pseudorange sigma must be > 0");
 
-  // The measured IMU (kept: every relinearisation re-mechanises it) and the initial INS state.
-  measured_imu_ = nav::ins_data::read_imu(d);
-  initial_ins_ = nav::ins_data::read_initial_state(d);
-
   scratch_ = Eigen::VectorXd::Zero(kStateDimension);
 
-  // Epoch times t_0..t_T.
+  // Epoch times t_0..t_T; the measured IMU (kept: every relinearisation re-mechanises it) and
+  // the initial INS state.
   times_.resize(static_cast<std::size_t>(T) + 1);
   times_[0] = d.initial_time;
   for (int t = 1; t <= T; ++t) times_[static_cast<std::size_t>(t)] = d.epoch(t).time;
+  linearizer_.read(d, times_, imu_noise_, what_);
 
   // Per-epoch storage: the clock blocks of A_t and Q_t (Θ_ref does not enter them), zero INS
   // blocks and zero INS–clock couplings (discretise() writes the INS blocks), the measurements.
@@ -365,8 +271,7 @@ void TightInsGpsModel::read(const DataSet& d) {
   }
 
   // Prior: sigmas in metres turned into radians at the initial INS position.
-  const nav::EarthModel& earth = nav::EarthModel::wgs84();
-  const nav::NavigationState& p0 = initial_ins_;
+  const nav::NavigationState& p0 = linearizer_.initial_state();
   const Eigen::Vector3d position_sigma =
       prior_position_sigma_.value_or(vector3_attribute(d, "initial.error_sigma.position").value_or(Eigen::Vector3d::Constant(10.0)));
   const Eigen::Vector3d velocity_sigma =
@@ -385,11 +290,9 @@ void TightInsGpsModel::read(const DataSet& d) {
   double clock_drift_sigma = resolve(prior_clock_drift_sigma_, d, "gnss.clock.initial_drift_sigma", node_,
                                      "prior_clock_drift_sigma", 10.0);
   if (!(clock_drift_sigma > 0.0)) clock_drift_sigma = 10.0;
-  const double r_north = earth.meridian_radius(p0.latitude) + p0.height;
-  const double r_east = (earth.prime_vertical_radius(p0.latitude) + p0.height) * std::cos(p0.latitude);
   Eigen::VectorXd sigma(n);
-  sigma << velocity_sigma, attitude_sigma, position_sigma.x() / r_north, position_sigma.y() / r_east,
-      position_sigma.z(), clock_bias_sigma, clock_drift_sigma;
+  sigma << nav::ins_prior_sigma(p0, position_sigma, velocity_sigma, attitude_sigma), clock_bias_sigma,
+      clock_drift_sigma;
   initial_mean_ = Eigen::VectorXd::Zero(n);
   initial_mean_(kClockBias) = clock_bias_mean;
   initial_covariance_ = sigma.array().square().matrix().asDiagonal();
@@ -414,7 +317,7 @@ void TightInsGpsModel::read(const DataSet& d) {
     auto identity = [](const nav::NavigationState& s) -> const nav::NavigationState& { return s; };
     for (int t = 0; t <= T; ++t) {
       const std::size_t k = static_cast<std::size_t>(t);
-      true_at_epochs_[k] = state_at(truth, identity, times_[k], truth_cursor, what + ", truth");
+      true_at_epochs_[k] = nav::interpolate_navigation_state(truth, identity, times_[k], truth_cursor, what + ", truth");
       while (clock_row < clock_table.rows() && clock_table.data(clock_row, time_column) < times_[k] - kTimeTolerance)
         ++clock_row;
       if (clock_row >= clock_table.rows() ||
@@ -429,61 +332,6 @@ void TightInsGpsModel::read(const DataSet& d) {
     }
     true_states_ = std::move(states);
   }
-}
-
-// --- mechanise + discretise: the INS linearisation of Θ_ref ---------------------------------
-namespace {
-// Work buffers of mechanise_and_discretise(), per thread: ≈ 15 MB on takeoff-510 that a new
-// model instance (one per run and learner) would otherwise allocate and page in again.
-struct LinearizationWorkspace {
-  nav::ImuSeries corrected_imu;              // measured IMU − Θ_ref
-  std::vector<nav::NominalSample> nominal;  // its strapdown solution, every IMU row
-  nav::InsErrorModelDiscretizer discretizer;
-};
-LinearizationWorkspace& workspace() {
-  thread_local LinearizationWorkspace w;
-  return w;
-}
-}  // namespace
-
-void TightInsGpsModel::mechanise_and_discretise(const Eigen::VectorXd& theta_reference,
-                                                nav::InsLinearization& linearization) const {
-  LinearizationWorkspace& w = workspace();
-  // The measured IMU minus Θ_ref (rates: b per sample; increments: b Δt per interval, row 0
-  // stays zero).
-  const Eigen::Vector3d b_a = theta_reference.head<3>();
-  const Eigen::Vector3d b_g = theta_reference.tail<3>();
-  const nav::ImuSeries& measured = measured_imu_;
-  nav::ImuSeries& imu = w.corrected_imu;
-  const std::size_t rows = measured.time.size();
-  imu.kind = measured.kind;
-  imu.time = measured.time;
-  imu.accelerometer.resize(rows);
-  imu.gyro.resize(rows);
-  if (measured.kind == nav::ImuInputKind::Rates) {
-    for (std::size_t i = 0; i < rows; ++i) {
-      imu.accelerometer[i] = measured.accelerometer[i] - b_a;
-      imu.gyro[i] = measured.gyro[i] - b_g;
-    }
-  } else {
-    imu.accelerometer[0] = measured.accelerometer[0];
-    imu.gyro[0] = measured.gyro[0];
-    for (std::size_t i = 1; i < rows; ++i) {
-      const double dt = measured.time[i] - measured.time[i - 1];
-      imu.accelerometer[i] = measured.accelerometer[i] - b_a * dt;
-      imu.gyro[i] = measured.gyro[i] - b_g * dt;
-    }
-  }
-  const nav::StrapdownMechanization mechanization;
-  mechanization.run(imu, initial_ins_, w.nominal);
-
-  w.discretizer.run(w.nominal, times_, imu_noise_, linearization.intervals);
-  const std::size_t T = times_.size() - 1;
-  linearization.ins_at_epochs.resize(T + 1);
-  std::size_t cursor = 0;
-  auto nominal_state = [](const nav::NominalSample& s) -> const nav::NavigationState& { return s.state; };
-  for (std::size_t k = 0; k <= T; ++k)
-    linearization.ins_at_epochs[k] = state_at(w.nominal, nominal_state, times_[k], cursor, what_);
 }
 
 // A_t, C_t, u_t = C_t Θ_ref, Q_t and p_t^INS from a linearisation (nothing here throws).

@@ -63,6 +63,7 @@
 #include "estgraph/navigation/earth_model.hpp"
 #include "estgraph/navigation/imu_sample.hpp"
 #include "estgraph/navigation/ins_error_discretization.hpp"
+#include "estgraph/navigation/ins_error_state_linearizer.hpp"
 #include "estgraph/navigation/ins_linearization_cache.hpp"
 #include "estgraph/navigation/navigation_state.hpp"
 #include "estgraph/navigation/strapdown_mechanization.hpp"
@@ -155,12 +156,9 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
   void update_offsets();
   // The steps of bind(); relinearize() repeats linearize().
   void read(const DataSet& data);  ///< what does not depend on Θ_ref
-  /// The linearisation of Θ_ref (from the process's InsLinearizationCache, or made by
-  /// mechanise_and_discretise()), applied: A_t, C_t, u_t, Q_t, p_t^INS, truth().
+  /// The linearisation of Θ_ref (navigation::InsErrorStateLinearizer: the process's
+  /// InsLinearizationCache, or computed), applied: A_t, C_t, u_t, Q_t, p_t^INS, truth().
   void linearize(const DataSetPtr& data, const Eigen::VectorXd& theta_reference);
-  /// Corrected IMU → nominal INS → discretised error model and the INS at the epochs.
-  void mechanise_and_discretise(const Eigen::VectorXd& theta_reference,
-                                navigation::InsLinearization& linearization) const;
   void apply(const navigation::InsLinearization& linearization, const Eigen::VectorXd& theta_reference);
   void truth();  ///< true − INS at the epochs
 
@@ -179,8 +177,7 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
   std::string what_;  ///< "node '…' (model.tight_ins_gps), data set '…'", for messages
   int epoch_count_ = 0;
   std::vector<double> times_;                 ///< t_0..t_T, s
-  navigation::ImuSeries measured_imu_;        ///< series "imu" as read
-  navigation::NavigationState initial_ins_;   ///< the data set's initial INS state
+  navigation::InsErrorStateLinearizer linearizer_;  ///< the measured IMU, initial state, epochs
   navigation::ImuWhiteNoise imu_noise_;
   std::vector<navigation::NavigationState> true_at_epochs_;  ///< truth at t_0..t_T (empty: none)
   std::vector<Epoch> epochs_;  ///< index t = 0..T (entry 0: t_0 only)

@@ -1,0 +1,3 @@
+#include "loose_ins_gps_model.hpp"
+
+ESTGRAPH_PLUGIN(estgraph::plugins::LooseInsGpsModel)

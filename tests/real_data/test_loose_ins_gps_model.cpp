@@ -1,0 +1,134 @@
+// model.loose_ins_gps bound to the drive-0708 data set of source.ins_gnss_files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "estgraph/error.hpp"
+#include "ins_gnss_files_source.hpp"
+#include "loose_ins_gps_model.hpp"
+
+namespace estgraph {
+namespace {
+
+const std::string kData = ESTGRAPH_TEST_DATA_DIR;
+
+Value strings(std::vector<std::string> names) {
+  Value::List items;
+  for (auto& n : names) items.push_back(Value::string(n));
+  return Value::list(items);
+}
+
+template <typename Plugin>
+Parameters make_parameters(const std::map<std::string, Value>& given) {
+  const PluginManifest manifest = Plugin::manifest();
+  std::map<std::string, Value> values;
+  for (const ParameterSpec& spec : manifest.parameters.specs()) {
+    auto it = given.find(spec.name);
+    values[spec.name] = it != given.end() ? it->second : spec.default_value.value_or(Value());
+  }
+  return Parameters("model", values);
+}
+
+DataSetPtr drive() {
+  static DataSetPtr data = [] {
+    const std::string d = kData + "/drive-0708/";
+    plugins::InsGnssFilesSource source(make_parameters<plugins::InsGnssFilesSource>(
+        {{"imu", Value::string(d + "imu_1934.csv")},
+         {"imu_fields", strings({"acc_x", "acc_y", "acc_z", "gyro_x", "gyro_y", "gyro_z", "t"})},
+         {"imu_kind", Value::string("rates")},
+         {"accelerometer_unit", Value::string("g")},
+         {"gyro_unit", Value::string("deg/s")},
+         {"imu_time_scale", Value::real(1e-3)},
+         {"imu_time_tag", Value::string(d + "imu_1934.csv.tag")},
+         {"imu_time_offset", Value::real(-0.125)},
+         {"mounting_rpy_deg", Value::from_vector(Eigen::Vector3d(180, 0, 180))},
+         {"misalignment_rpy_deg", Value::from_vector(Eigen::Vector3d(-0.29, -6.60, 5.35))},
+         {"accelerometer_noise_density", Value::real(70.0)},
+         {"gyro_noise_density", Value::real(0.0038)},
+         {"gnss_solution", Value::string(d + "gnss_1934_sf.pos")},
+         {"lever_arm", Value::from_vector(Eigen::Vector3d(0, -0.05, 0))}}));
+    NullReporter reporter;
+    RunContext context;
+    context.reporter = &reporter;
+    return source.generate(context);
+  }();
+  return data;
+}
+
+TEST(LooseInsGpsModel, RelinearizeEqualsAFreshBindBitForBit) {
+  const Eigen::VectorXd theta_ref = (Eigen::VectorXd(6) << 0.02, -0.03, 0.05, 1e-3, -2e-3, 5e-4).finished();
+  plugins::LooseInsGpsModel moved(make_parameters<plugins::LooseInsGpsModel>({}));
+  moved.bind(drive());
+  moved.relinearize(theta_ref);
+  plugins::LooseInsGpsModel fresh(
+      make_parameters<plugins::LooseInsGpsModel>({{"nominal_bias", Value::from_vector(theta_ref)}}));
+  fresh.bind(drive());
+  ASSERT_EQ(moved.epoch_count(), fresh.epoch_count());
+  EXPECT_EQ(moved.linearization_point(), theta_ref);
+  Eigen::MatrixXd x = Eigen::MatrixXd::Random(9, 3) * 1e-6;
+  for (int t : {1, 2, 100, moved.epoch_count()}) {
+    EXPECT_EQ(moved.transition_matrix(t), fresh.transition_matrix(t)) << t;
+    EXPECT_EQ(moved.parameter_matrix(t), fresh.parameter_matrix(t)) << t;
+    EXPECT_EQ(moved.known_input(t), fresh.known_input(t)) << t;
+    EXPECT_EQ(moved.process_noise(t), fresh.process_noise(t)) << t;
+    Eigen::MatrixXd a(3, 3), b(3, 3);
+    moved.measure(t, x, a);
+    fresh.measure(t, x, b);
+    EXPECT_EQ(a, b) << t;
+  }
+  EXPECT_EQ(moved.initial_covariance(), fresh.initial_covariance());
+}
+
+TEST(LooseInsGpsModel, PositionJacobianMatchesCentralDifferences) {
+  plugins::LooseInsGpsModel model(make_parameters<plugins::LooseInsGpsModel>({}));
+  model.bind(drive());
+  const int t = 500;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(9);
+  x.segment<3>(6) << 2e-6, -3e-6, 4.0;
+  Eigen::MatrixXd H(3, 9);
+  model.measurement_jacobian(t, x, H);
+  Eigen::MatrixXd numeric = Eigen::MatrixXd::Zero(3, 9);
+  for (int j = 0; j < 9; ++j) {
+    const double h = j < 8 ? 1e-8 : 1e-2;
+    Eigen::MatrixXd points(9, 2);
+    points.col(0) = x;
+    points.col(1) = x;
+    points(j, 0) += h;
+    points(j, 1) -= h;
+    Eigen::MatrixXd y(3, 2);
+    model.measure(t, points, y);
+    numeric.col(j) = (y.col(0) - y.col(1)) / (2 * h);
+  }
+  EXPECT_LT((H - numeric).cwiseAbs().maxCoeff(), 1e-3 * numeric.cwiseAbs().maxCoeff()) << H << "\n\n" << numeric;
+}
+
+TEST(LooseInsGpsModel, LeverArmAndOutages) {
+  plugins::LooseInsGpsModel plain(make_parameters<plugins::LooseInsGpsModel>(
+      {{"lever_arm", Value::from_vector(Eigen::Vector3d::Zero())}}));
+  plain.bind(drive());
+  Eigen::MatrixXd m(2, 2);
+  m << 100.0, 130.0, 300.0, 330.0;
+  plugins::LooseInsGpsModel coasting(make_parameters<plugins::LooseInsGpsModel>({{"outages", Value::from_matrix(m)}}));
+  coasting.bind(drive());
+  int removed = 0;
+  for (int t = 1; t <= coasting.epoch_count(); ++t) {
+    const double s = coasting.epoch_time(t) - coasting.epoch_time(0);
+    const bool inside = (s >= 100 && s <= 130) || (s >= 300 && s <= 330);
+    EXPECT_EQ(coasting.measurement_dimension(t), inside ? 0 : 3) << t;
+    removed += inside;
+  }
+  EXPECT_EQ(removed, 2 * 120);  // 4 Hz fixes, t_0 off their grid
+  // With the data set's lever arm (0, -0.05, 0) the predicted antenna lies 5 cm from the IMU.
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Zero(9, 1);
+  Eigen::MatrixXd a(3, 1), b(3, 1);
+  coasting.measure(10, x, a);
+  plain.measure(10, x, b);
+  EXPECT_NEAR((a - b).norm(), 0.05, 1e-9);
+  Eigen::MatrixXd bad(1, 2);
+  bad << 5.0, 1.0;
+  EXPECT_THROW(plugins::LooseInsGpsModel(make_parameters<plugins::LooseInsGpsModel>({{"outages", Value::from_matrix(bad)}})),
+               ConfigError);
+}
+
+}  // namespace
+}  // namespace estgraph
