@@ -38,13 +38,17 @@ nodes:
     params:
       m_step: full_inverse
       acceleration: squarem
-      max_iterations: 40
+      max_iterations: 100
       parameter_tolerance: 1.0e-9
       relinearize_every: 1
   estimates:
     plugin: sink.estimates_csv
+  # Theta-hat with its Cramer-Rao standard errors (metrics.csv: em.theta.*, em.theta_crlb_sigma.*).
+  summary:
+    plugin: sink.summary_metrics
 edges:
   - data -> model -> ukf -> urts -> em -> estimates
+  - em -> summary
 experiment:
   mode: single
   seed: 1

@@ -59,6 +59,8 @@ void SummaryMetricsSink::consume(const std::vector<ChainResult>& inputs, const R
                                      ? names[static_cast<size_t>(i)]
                                      : "theta" + std::to_string(i);
         metrics[prefix + "theta." + name] = learner.parameters[i];
+        if (learner.bound.standard_error.size() == learner.parameters.size())
+          metrics[prefix + "theta_crlb_sigma." + name] = learner.bound.standard_error[i];
         if (has_truth)
           metrics[prefix + "theta_error." + name] =
               learner.parameters[i] - (*chain.data->true_parameters)[i];
