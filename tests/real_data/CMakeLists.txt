@@ -25,3 +25,12 @@ target_include_directories(test_loose_ins_gps_model PRIVATE ${LOOSE_INS_GPS_DIR}
 target_link_libraries(test_loose_ins_gps_model PRIVATE estgraph_navigation GTest::gtest_main)
 target_compile_definitions(test_loose_ins_gps_model PRIVATE ESTGRAPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_loose_ins_gps_model DISCOVERY_TIMEOUT 60)
+
+# source.ins_gnss_rinex (compiled in) on walk-0827: IMU + RINEX pseudoranges in GPST, alignment
+# from the single-point solutions; the corrected INS solution of the position sinks.
+set(INS_GNSS_RINEX_DIR ${PROJECT_SOURCE_DIR}/plugins/source/ins_gnss_rinex)
+add_executable(test_ins_gnss_rinex_source test_ins_gnss_rinex_source.cpp ${INS_GNSS_RINEX_DIR}/ins_gnss_rinex_source.cpp)
+target_include_directories(test_ins_gnss_rinex_source PRIVATE ${INS_GNSS_RINEX_DIR})
+target_link_libraries(test_ins_gnss_rinex_source PRIVATE estgraph_navigation GTest::gtest_main)
+target_compile_definitions(test_ins_gnss_rinex_source PRIVATE ESTGRAPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_ins_gnss_rinex_source DISCOVERY_TIMEOUT 60)

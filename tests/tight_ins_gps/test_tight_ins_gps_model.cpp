@@ -42,6 +42,27 @@ Eigen::Vector3d position_ned(const Eigen::VectorXd& x, double latitude, double h
                          x(7) * (earth.prime_vertical_radius(latitude) + height) * std::cos(latitude), -x(8));
 }
 
+// The analytic pseudorange Jacobian against central differences at x (steps: 1 m/s, 1 rad
+// (the range does not depend on them), 1e-7 rad ≈ 0.6 m, 0.5 m, 1 m).
+void expect_jacobian_matches_central_differences(const TightInsGpsModel& model, int t, const Eigen::VectorXd& x) {
+  const int m = model.measurement_dimension(t);
+  Eigen::MatrixXd H(m, 11);
+  model.measurement_jacobian(t, x, H);
+  const double steps[11] = {1, 1, 1, 1, 1, 1, 1e-7, 1e-7, 0.5, 0.5, 1};
+  for (int k = 0; k < 11; ++k) {
+    Eigen::MatrixXd pair(11, 2);
+    pair.col(0) = x;
+    pair.col(1) = x;
+    pair(k, 0) += steps[k];
+    pair(k, 1) -= steps[k];
+    Eigen::MatrixXd y(m, 2);
+    model.measure(t, pair, y);
+    const Eigen::VectorXd numeric = (y.col(0) - y.col(1)) / (2.0 * steps[k]);
+    for (int i = 0; i < m; ++i)
+      EXPECT_NEAR(H(i, k), numeric(i), 1e-6 * std::max(1.0, std::abs(numeric(i)))) << "H(" << i << ", " << k << ")";
+  }
+}
+
 }  // namespace
 
 TEST(TightInsGpsModel, LinearErrorModelReproducesOpenLoopInsError) {
@@ -124,23 +145,8 @@ TEST(TightInsGpsModel, MeasurementAtTrueStateMatchesSimulatedPseudoranges) {
 
   // Analytic Jacobian vs central differences at a perturbed state (1 km, 30 m/s errors).
   const int t = 200;
-  const int m = model->measurement_dimension(t);
   Eigen::VectorXd x = truth->col(t);
-  Eigen::MatrixXd H(m, 11);
-  model->measurement_jacobian(t, x, H);
-  const double steps[11] = {1, 1, 1, 1, 1, 1, 1e-7, 1e-7, 0.5, 0.5, 1};
-  for (int k = 0; k < 11; ++k) {
-    Eigen::MatrixXd pair(11, 2);
-    pair.col(0) = x;
-    pair.col(1) = x;
-    pair(k, 0) += steps[k];
-    pair(k, 1) -= steps[k];
-    Eigen::MatrixXd y(m, 2);
-    model->measure(t, pair, y);
-    const Eigen::VectorXd numeric = (y.col(0) - y.col(1)) / (2.0 * steps[k]);
-    for (int i = 0; i < m; ++i)
-      EXPECT_NEAR(H(i, k), numeric(i), 1e-6 * std::max(1.0, std::abs(numeric(i)))) << "H(" << i << ", " << k << ")";
-  }
+  expect_jacobian_matches_central_differences(*model, t, x);
   // Dynamics Jacobian = A_t; LinearDynamics exposes the same matrices.
   Eigen::MatrixXd F(11, 11);
   model->dynamics_jacobian(t, x, F);
@@ -148,6 +154,61 @@ TEST(TightInsGpsModel, MeasurementAtTrueStateMatchesSimulatedPseudoranges) {
   EXPECT_EQ(model->linear_dynamics()->parameter_matrix(t).rows(), 11);
   EXPECT_EQ(model->linear_dynamics()->parameter_matrix(t).cols(), 6);
   EXPECT_TRUE(model->linear_dynamics()->known_input(t).isZero(0.0));  // nominal_bias = 0
+}
+
+// Lever arm IMU → antenna: the predicted range moves by the lever arm projected on the line of
+// sight (C_n_e C_b_n^INS l_b, nominal attitude), and the analytic Jacobian still matches central
+// differences; the INS error model is unchanged.
+TEST(TightInsGpsModel, LeverArmMovesTheRangeByTheProjectedLeverArm) {
+  namespace nav = estgraph::navigation;
+  const DataSetPtr data = scenario().generate(7);
+  const Eigen::Vector3d lever(0.8, -0.3, 1.5);  // forward, right, down, m
+  auto without = make_model();
+  auto with = make_model({{"lever_arm", Value::from_vector(lever)}});
+  without->bind(data);
+  with->bind(data);
+  EXPECT_EQ(with->lever_arm(), lever);
+  const auto truth = with->true_states();
+  ASSERT_TRUE(truth.has_value());
+  const nav::EarthModel& earth = nav::EarthModel::wgs84();
+  double worst = 0.0, largest_shift = 0.0;
+  for (int t : {1, 60, 120, 200, 333, 510}) {
+    EXPECT_EQ(with->transition_matrix(t), without->transition_matrix(t));
+    const int m = with->measurement_dimension(t);
+    Eigen::MatrixXd y_with(m, 1), y_without(m, 1);
+    with->measure(t, truth->col(t), y_with);
+    without->measure(t, truth->col(t), y_without);
+    const nav::NavigationState& ins = with->ins_solution()[static_cast<std::size_t>(t)];
+    const Eigen::VectorXd x = truth->col(t);
+    const Eigen::Vector3d r = earth.geodetic_to_ecef(ins.latitude + x(6), ins.longitude + x(7), ins.height + x(8));
+    const Eigen::Vector3d lever_e = earth.C_n_e(ins.latitude, ins.longitude) * (ins.C_b_n() * lever);
+    for (int i = 0; i < m; ++i) {
+      const Eigen::Vector3d r_s = data->epochs[static_cast<std::size_t>(t - 1)].auxiliary.row(i).head<3>().transpose();
+      const Eigen::Vector3d line_of_sight = (r_s - r).normalized();
+      const double expected = -line_of_sight.dot(lever_e);  // the antenna is lever_e closer along -LOS
+      worst = std::max(worst, std::abs((y_with(i) - y_without(i)) - expected));
+      largest_shift = std::max(largest_shift, std::abs(expected));
+    }
+  }
+  std::printf("lever arm (0.8, -0.3, 1.5) m: range shifts up to %.3f m, worst difference from -LOS . C_n_e C_b_n l_b "
+              "%.2e m\n", largest_shift, worst);
+  EXPECT_GT(largest_shift, 0.5);
+  EXPECT_LT(worst, 2e-5);  // the Sagnac term's gradient (~6e-6 per m) and |l|^2 / range
+
+  const int t = 200;
+  const int m = with->measurement_dimension(t);
+  const Eigen::VectorXd x = truth->col(t);
+  expect_jacobian_matches_central_differences(*with, t, x);
+  // The lever arm follows the nominal attitude when the model is relinearised.
+  Eigen::VectorXd theta_ref = *data->true_parameters;
+  with->relinearize(theta_ref);
+  auto fresh = make_model({{"lever_arm", Value::from_vector(lever)}, {"nominal_bias", Value::from_vector(theta_ref)}});
+  fresh->bind(data);
+  Eigen::MatrixXd a(m, 1), b(m, 1);
+  with->measure(t, x, a);
+  fresh->measure(t, x, b);
+  EXPECT_EQ(a, b);
+  EXPECT_THROW(make_model({{"lever_arm", Value::from_vector(Eigen::Vector2d(1, 2))}}), estgraph::ConfigError);
 }
 
 TEST(TightInsGpsModel, PriorAndNoiseComeFromTheDataSet) {

@@ -99,6 +99,12 @@ PluginManifest TightInsGpsModel::manifest() {
   s.vector("nominal_bias", Eigen::VectorXd::Zero(kParameterDimension), "",
            "Theta_ref removed from the IMU before the nominal INS is mechanized; u_t = C_t "
            "Theta_ref. 0 = the raw open-loop INS of the paper");
+  s.optional("lever_arm", ParameterType::Vector, "m",
+             "IMU -> antenna, body axes (forward, right, down): the pseudoranges are ranges from "
+             "r_INS + C_n_e C_b_n l_b; default: attribute gnss.lever_arm, else 0");
+  s.boolean("start_from_alignment", false,
+            "Take the gyro part of initial_parameters and nominal_bias from the data set's "
+            "alignment.gyro_bias (the static mean rate), as model.loose_ins_gps");
   s.boolean("atmospheric_corrections", true,
             "Add the ionosphere and troposphere delays of the epoch's auxiliary columns 13-14 "
             "to the predicted pseudoranges");
@@ -123,6 +129,12 @@ TightInsGpsModel::TightInsGpsModel(const Parameters& params) : node_(params.node
   theta_ = parameter_vector(params, "initial_parameters");
   nominal_bias_ = parameter_vector(params, "nominal_bias");
   atmospheric_corrections_ = params.boolean("atmospheric_corrections");
+  start_from_alignment_ = params.boolean("start_from_alignment");
+  if (params.has("lever_arm")) {
+    const Eigen::VectorXd v = params.vector("lever_arm");
+    if (v.size() != 3 || !v.allFinite()) params.fail("lever_arm", "must be 3 finite numbers (m)");
+    lever_arm_parameter_ = Eigen::Vector3d(v);
+  }
 }
 
 void TightInsGpsModel::bind(DataSetPtr data) {
@@ -131,7 +143,16 @@ void TightInsGpsModel::bind(DataSetPtr data) {
   epoch_count_ = 0;
   if (!data) throw DataError("node '" + node_ + "' (model.tight_ins_gps): bind() got no data set");
   read(*data);
-  linearize(data, nominal_bias_);
+  Eigen::VectorXd theta_reference = nominal_bias_;
+  if (start_from_alignment_) {
+    const std::optional<Eigen::Vector3d> b_g = vector3_attribute(*data, "alignment.gyro_bias");
+    if (!b_g)
+      throw DataError(what_ + ": start_from_alignment is set but the data set has no attribute alignment.gyro_bias "
+                              "(made by source.ins_gnss_files / source.ins_gnss_rinex)");
+    theta_.tail<3>() = *b_g;
+    theta_reference.tail<3>() = *b_g;
+  }
+  linearize(data, theta_reference);
   data_ = std::move(data);
   epoch_count_ = static_cast<int>(times_.size()) - 1;
   update_offsets();
@@ -201,6 +222,7 @@ void TightInsGpsModel::read(const DataSet& d) {
   if (!(pseudorange_sigma > 0.0)) throw DataError(what + ": the pseudorange sigma must be > 0");
 
   scratch_ = Eigen::VectorXd::Zero(kStateDimension);
+  lever_arm_ = lever_arm_parameter_.value_or(vector3_attribute(d, "gnss.lever_arm").value_or(Eigen::Vector3d::Zero()));
 
   // Epoch times t_0..t_T; the measured IMU (kept: every relinearisation re-mechanises it) and
   // the initial INS state.
@@ -345,6 +367,10 @@ void TightInsGpsModel::apply(const nav::InsLinearization& linearization, const E
     e.known_input.noalias() = e.parameter_matrix * theta_reference;
     e.noise.topLeftCorner<kInsStates, kInsStates>() = model.noise_covariance;
     e.ins_position = model.ins_position;
+    if (!lever_arm_.isZero(0.0)) {
+      const nav::NavigationState& ins = linearization.ins_at_epochs[k];
+      e.lever_e = nav::EarthModel::wgs84().C_n_e(ins.latitude, ins.longitude) * (ins.C_b_n() * lever_arm_);
+    }
   }
 }
 
@@ -419,7 +445,8 @@ const Eigen::VectorXd& TightInsGpsModel::measurement(int t) const { return epoch
 void TightInsGpsModel::measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y) const {
   const Epoch& e = epoch(t, "measure");
   if (e.y.size() == 0) return;
-  const nav::PseudorangeSatellites satellites{&e.satellites, &e.clock_corrections, &e.delays};
+  const nav::PseudorangeSatellites satellites{&e.satellites, &e.clock_corrections, &e.delays,
+                                              lever_arm_.isZero(0.0) ? nullptr : &e.lever_e};
   nav::predict_pseudoranges(e.ins_position, satellites, nav::PseudorangeStateLayout{nav::InsErrorIndex::position, kClockBias},
                             x, y);
 }
@@ -445,7 +472,8 @@ void TightInsGpsModel::measurement_jacobian(int t, const Eigen::Ref<const Eigen:
                                             Eigen::Ref<Eigen::MatrixXd> H) const {
   const Epoch& e = epoch(t, "measurement_jacobian");
   if (e.y.size() == 0) return;
-  const nav::PseudorangeSatellites satellites{&e.satellites, &e.clock_corrections, &e.delays};
+  const nav::PseudorangeSatellites satellites{&e.satellites, &e.clock_corrections, &e.delays,
+                                              lever_arm_.isZero(0.0) ? nullptr : &e.lever_e};
   nav::pseudorange_jacobian(e.ins_position, satellites,
                             nav::PseudorangeStateLayout{nav::InsErrorIndex::position, kClockBias}, x, H);
 }

@@ -40,6 +40,11 @@
 /// r = g(p_t^INS + δp_t) (GeographicLib geodetic → ECEF), one row per satellite of the epoch
 /// (m_t varies, 0 allowed), R_t = σ² I. Satellite data come from the epoch's auxiliary rows in
 /// the layout of navigation/gnss_measurement_columns.hpp.
+/// Lever arm (`lever_arm`, else attribute gnss.lever_arm, else 0): the state is the IMU's, the
+/// ranges are the antenna's, r = g(p_t^INS + δp_t) + C_n_e C_b_n^INS l_b with the nominal INS
+/// attitude of the epoch (recomputed by relinearize()). The attitude error's effect on the lever
+/// arm, ρ × C_b_n l_b, is neglected: |ρ|·|l_b| = 5 mm for 5 cm and 0.1 rad, against metres of
+/// pseudorange noise. With l_b = 0 nothing is added (bit for bit the model without lever arm).
 ///
 /// Capabilities: LinearDynamics (A_t, C_t, u_t; exact linear prediction in the UKF, the
 /// M-step of eq. (7)), Jacobians (A_t; analytic pseudorange Jacobian for the EKF),
@@ -135,6 +140,8 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
   /// The nominal INS solution at epochs 0..T (after bind(), of the current linearisation
   /// point), e.g. to turn estimated errors into a navigation solution: true ≈ INS + X̂.
   const std::vector<navigation::NavigationState>& ins_solution() const { return linearization_->ins_at_epochs; }
+  /// l_b, IMU → antenna in body axes (m), after bind().
+  const Eigen::Vector3d& lever_arm() const { return lever_arm_; }
 
  private:
   struct Epoch {
@@ -150,6 +157,7 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
     Eigen::VectorXd clock_corrections; ///< m_t, c(Δtsv − TGD)
     Eigen::VectorXd delays;            ///< m_t (0 when not used)
     Eigen::MatrixXd measurement_noise; ///< R_t, m_t x m_t
+    Eigen::Vector3d lever_e = Eigen::Vector3d::Zero();  ///< C_n_e C_b_n^INS l_b at the epoch
   };
 
   const Epoch& epoch(int t, const char* what) const;
@@ -171,11 +179,14 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
   Eigen::VectorXd theta_;
   Eigen::VectorXd nominal_bias_;  ///< the parameter: bind()'s linearisation point
   bool atmospheric_corrections_ = true;
+  bool start_from_alignment_ = false;
+  std::optional<Eigen::Vector3d> lever_arm_parameter_;
 
   // Read once by bind().
   DataSetPtr data_;
   std::string what_;  ///< "node '…' (model.tight_ins_gps), data set '…'", for messages
   int epoch_count_ = 0;
+  Eigen::Vector3d lever_arm_ = Eigen::Vector3d::Zero();  ///< l_b, body axes, m
   std::vector<double> times_;                 ///< t_0..t_T, s
   navigation::InsErrorStateLinearizer linearizer_;  ///< the measured IMU, initial state, epochs
   navigation::ImuWhiteNoise imu_noise_;

@@ -6,6 +6,9 @@
 #include <limits>
 
 #include "estgraph/error.hpp"
+#include "estgraph/navigation/earth_model.hpp"
+#include "estgraph/navigation/gnss_data_sets.hpp"
+#include "estgraph/navigation/ins_error_state_solution.hpp"
 #include "estgraph/navigation/local_level_frame.hpp"
 
 namespace estgraph::plugins {
@@ -20,6 +23,52 @@ int week_of(const DataSet& data) {
                     "' has no attribute 'gnss.week' (the GPS week its times count from)");
   }
   return static_cast<int>(found->second.as_integer());
+}
+
+// The navigation solution of an INS error-state chain (filter/smoother over model.tight_ins_gps
+// or model.loose_ins_gps) in the columns of series "gnss.spp": antenna position = nominal INS
+// (at the model's linearisation point) + δp̂, lever arm from attribute gnss.lever_arm; the
+// satellites column is m_t of the epoch (the pseudoranges of a tight model), the clock bias the
+// state's when it has one.
+Table ins_solution_table(const ChainResult& input) {
+  namespace nav = navigation;
+  const Model& model = *input.model;
+  const std::vector<std::string> names = model.state_names();
+  if (names.size() < 9 || names[6] != "dlat[rad]" || names[7] != "dlon[rad]" || names[8] != "dh[m]") {
+    throw ConfigError("sink.position_fixes: upstream node '" + input.node +
+                      "' has neither series 'gnss.spp' nor an INS error state (states 6..8 = dlat, dlon, dh): "
+                      "connect a source.gnss_spp node or a filter/smoother over model.tight_ins_gps / loose_ins_gps");
+  }
+  const bool smoothed = input.smoother != nullptr && !input.smoother->smoothed_mean.empty();
+  const std::vector<Eigen::VectorXd>& means = smoothed ? input.smoother->smoothed_mean : input.filter->filtered_mean;
+  const std::vector<Eigen::MatrixXd>& covariances =
+      smoothed ? input.smoother->smoothed_covariance : input.filter->filtered_covariance;
+  const int T = model.epoch_count();
+  std::vector<double> times(static_cast<std::size_t>(T) + 1);
+  for (int t = 0; t <= T; ++t) times[static_cast<std::size_t>(t)] = model.epoch_time(t);
+  // Relinearization::linearization_point() is const; the accessor is not (the interface lets
+  // learners move the point), hence the cast: nothing is changed here.
+  const Relinearization* relinearization = const_cast<Model&>(model).relinearization();
+  const Eigen::VectorXd theta_reference =
+      relinearization != nullptr ? relinearization->linearization_point() : Eigen::VectorXd();
+  const std::vector<nav::NavigationState> ins = nav::nominal_ins_at(*input.data, theta_reference, times);
+  Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();
+  const auto lever = input.data->attributes.find("gnss.lever_arm");
+  if (lever != input.data->attributes.end()) lever_arm = lever->second.as_vector();
+  const std::vector<std::string>& columns = nav::spp_series_columns();
+  Eigen::MatrixXd rows = Eigen::MatrixXd::Constant(T, static_cast<Eigen::Index>(columns.size()), nan);
+  const nav::EarthModel& earth = nav::EarthModel::wgs84();
+  const int clock = names.size() > 9 && names[9] == "clock_bias[m]" ? 9 : -1;
+  for (int t = 1; t <= T; ++t) {
+    const std::size_t k = static_cast<std::size_t>(t);
+    const nav::CorrectedPosition p = nav::corrected_antenna_position(ins[k], means[k], covariances[k], lever_arm);
+    const nav::GeodeticPosition g = earth.ecef_to_geodetic(p.r_e);
+    rows.row(t - 1).head<12>() << times[k], 1.0, p.r_e.transpose(), g.latitude * 180.0 / M_PI,
+        g.longitude * 180.0 / M_PI, g.height, clock >= 0 ? means[k](clock) : nan, model.measurement_dimension(t), nan,
+        nan;
+    rows.row(t - 1).tail<3>() = p.sigma_neu.transpose();
+  }
+  return Table(columns, std::move(rows));
 }
 
 }  // namespace
@@ -65,12 +114,16 @@ void PositionFixesSink::consume(const std::vector<ChainResult>& inputs, const Ru
   using namespace navigation;
   const RtklibSolution* ref = reference();
   for (const ChainResult& input : inputs) {
-    if (input.data == nullptr || input.data->series.find("gnss.spp") == input.data->series.end()) {
+    // A filter/smoother chain: its INS solution; a source: its series gnss.spp.
+    const bool ins_chain = input.filter != nullptr && input.model != nullptr && input.data != nullptr;
+    if (input.data == nullptr || (!ins_chain && input.data->series.find("gnss.spp") == input.data->series.end())) {
       throw ConfigError("sink.position_fixes: upstream node '" + input.node +
-                        "' has no data set with series 'gnss.spp' (connect a source.gnss_spp node)");
+                        "' has no data set with series 'gnss.spp' (connect a source.gnss_spp node, or a filter/smoother "
+                        "over an INS error-state model)");
     }
     const DataSet& data = *input.data;
-    const Table& table = data.series.at("gnss.spp");
+    const Table ins_table = ins_chain ? ins_solution_table(input) : Table();
+    const Table& table = ins_chain ? ins_table : data.series.at("gnss.spp");
     const int week = week_of(data);
     const std::string prefix = inputs.size() > 1 ? input.node + "." : std::string();
     const auto column = [&](const char* name) { return table.column_index(name); };
@@ -83,6 +136,14 @@ void PositionFixesSink::consume(const std::vector<ChainResult>& inputs, const Ru
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     double max_horizontal = 0.0;
     int common = 0;
+    // Epochs with fewer than 4 satellites (no single-point solution of their own).
+    int few_satellites = 0, few_satellites_solutions = 0, few_satellites_common = 0;
+    double few_satellites_sum = 0.0;
+    for (Eigen::Index row = 0; row < table.rows(); ++row) {
+      if (!(table.data(row, satellites_col) < 4.0)) continue;
+      ++few_satellites;
+      if (table.data(row, valid_col) == 1.0) ++few_satellites_solutions;
+    }
     for (Eigen::Index row = 0; row < table.rows(); ++row) {
       if (table.data(row, valid_col) != 1.0) continue;
       PositionFix fix;
@@ -105,9 +166,17 @@ void PositionFixesSink::consume(const std::vector<ChainResult>& inputs, const Ru
       sum += neu.cwiseProduct(neu);
       max_horizontal = std::max(max_horizontal, neu.head<2>().norm());
       ++common;
+      if (fix.satellites < 4) {
+        ++few_satellites_common;
+        few_satellites_sum += neu.head<2>().squaredNorm();
+      }
     }
     metrics[prefix + "epochs"] = static_cast<double>(table.rows());
     metrics[prefix + "fixes"] = static_cast<double>(fixes.size());
+    if (ins_chain) {  // a source's epochs without a fix carry no satellite count
+      metrics[prefix + "epochs_below_4_satellites"] = few_satellites;
+      metrics[prefix + "fixes_below_4_satellites"] = few_satellites_solutions;
+    }
     if (ref != nullptr) {
       metrics[prefix + "common_epochs"] = common;
       if (common == 0) {
@@ -121,6 +190,9 @@ void PositionFixesSink::consume(const std::vector<ChainResult>& inputs, const Ru
         metrics[prefix + "rms_horizontal"] = std::sqrt((sum.x() + sum.y()) / common);
         metrics[prefix + "rms_3d"] = std::sqrt(sum.sum() / common);
         metrics[prefix + "max_horizontal"] = max_horizontal;
+        if (ins_chain) metrics[prefix + "common_epochs_below_4_satellites"] = few_satellites_common;
+        if (few_satellites_common > 0)
+          metrics[prefix + "rms_horizontal_below_4_satellites"] = std::sqrt(few_satellites_sum / few_satellites_common);
       }
     }
 

@@ -98,8 +98,8 @@ void predict_pseudoranges(const GeodeticPosition& ins_position, const Pseudorang
   const Eigen::MatrixXd& positions = *satellites.positions_e;
   const Eigen::VectorXd& clocks = *satellites.clock_corrections;
   for (Eigen::Index j = 0; j < X.cols(); ++j) {
-    const Eigen::Vector3d r =
-        to_ecef(X(layout.position, j), X(layout.position + 1, j), X(layout.position + 2, j));
+    Eigen::Vector3d r = to_ecef(X(layout.position, j), X(layout.position + 1, j), X(layout.position + 2, j));
+    if (satellites.antenna_offset_e != nullptr) r += *satellites.antenna_offset_e;
     const double clock_bias = X(layout.clock_bias, j);
     for (Eigen::Index i = 0; i < m; ++i) {
       const Eigen::Vector3d r_s = positions.row(i).transpose();
@@ -123,7 +123,8 @@ void pseudorange_jacobian(const GeodeticPosition& ins_position, const Pseudorang
   const double longitude = ins_position.longitude + x(layout.position + 1);
   const double height = ins_position.height + x(layout.position + 2);
   const EarthModel& earth = EarthModel::wgs84();
-  const Eigen::Vector3d r = earth.geodetic_to_ecef(latitude, longitude, height);
+  Eigen::Vector3d r = earth.geodetic_to_ecef(latitude, longitude, height);
+  if (satellites.antenna_offset_e != nullptr) r += *satellites.antenna_offset_e;
 
   // ∂r/∂(L, λ, h): columns (R_N + h) n̂, (R_E + h) cos L ê, û (meridian, transverse radii).
   const double R_N = earth.meridian_radius(latitude);

@@ -32,6 +32,11 @@ struct PseudorangeSatellites {
   const Eigen::VectorXd* clock_corrections = nullptr;
   /// m or nullptr: ionospheric + tropospheric delays, m (added).
   const Eigen::VectorXd* delays = nullptr;
+  /// nullptr, or the antenna's offset from the point of the state (e.g. the lever arm
+  /// C_n_e C_b_n l_b of an IMU-centred INS state), ECEF, m: the range is taken from
+  /// r = g(p_INS + δp) + offset. Held constant in the Jacobian (its dependence on the attitude
+  /// error is the model's to state).
+  const Eigen::Vector3d* antenna_offset_e = nullptr;
 };
 
 /// Y.col(j) = h(X.col(j)) for every column; X is n x N, Y is m x N.

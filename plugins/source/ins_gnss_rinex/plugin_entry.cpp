@@ -1,0 +1,3 @@
+#include "ins_gnss_rinex_source.hpp"
+
+ESTGRAPH_PLUGIN(estgraph::plugins::InsGnssRinexSource)
