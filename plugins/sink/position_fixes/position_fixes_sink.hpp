@@ -10,6 +10,13 @@
 /// (default Q = 1, fixed), errors in the local north/east/up frame of the reference position.
 /// Always: epochs, fixes (epochs with a solution). With several upstream nodes the metric names
 /// are prefixed "<node>.".
+/// An upstream filter/smoother/learner chain over an INS error-state model (states 6..8 = dlat,
+/// dlon, dh: model.tight_ins_gps, model.loose_ins_gps) is written and compared the same way: its
+/// antenna positions = nominal INS at the model's linearisation point + δp̂ (smoothed when the
+/// chain has a smoother), lever arm from attribute gnss.lever_arm
+/// (navigation/ins_error_state_solution.hpp); `satellites` = m_t of the epoch. Such chains also
+/// give epochs_below_4_satellites, fixes_below_4_satellites, common_epochs_below_4_satellites and
+/// rms_horizontal_below_4_satellites.
 
 #include <mutex>
 #include <optional>
