@@ -17,13 +17,20 @@ nodes:
       gyro_unit: deg/s
       imu_time_scale: 1.0e-3            # the time field counts milliseconds
       imu_time_tag: ../../tests/data/drive-0708/imu_1934.csv.tag
-      imu_time_offset: -0.125           # logging delay, added to the IMU stamps
+      # Logging delay, added to the IMU stamps: -0.125 s upstream, -0.20 s measured here (yaw rate of the
+      # gyro against the heading rate of the RTK track, best lag +0.075 s after -0.125 s; the filter's
+      # NIS is smallest there too: docs/real_data.md).
+      imu_time_offset: -0.20
       imu_skip_first_rows: 1            # as the upstream tools read the log
       imu_skip_last_rows: 1
       mounting_rpy_deg: [180, 0, 180]
       misalignment_rpy_deg: [-0.29, -6.60, 5.35]
-      accelerometer_noise_density: 70     # ug/sqrt(Hz)
-      gyro_noise_density: 0.0038          # deg/s/sqrt(Hz)
+      # White-noise densities measured in the car (static, engine running, first 33 s): Allan deviation
+      # at tau = 1 s, RMS over the axes (x, y, z: 203, 1409, 1434 ug/sqrt(Hz); 0.051, 0.043, 0.0052
+      # deg/s/sqrt(Hz)). The datasheet's 70 ug/sqrt(Hz) and 0.0038 deg/s/sqrt(Hz) are the sensor on a
+      # bench; in the car vibration dominates (docs/real_data.md).
+      accelerometer_noise_density: 1170   # ug/sqrt(Hz)
+      gyro_noise_density: 0.039           # deg/s/sqrt(Hz)
       gnss_solution: ../../tests/data/drive-0708/gnss_1934_sf.pos
       gnss_quality: [1]
       lever_arm: [0, -0.05, 0]          # IMU -> antenna, forward/right/down (m)
@@ -31,7 +38,19 @@ nodes:
     plugin: model.loose_ins_gps
     params:
       start_from_alignment: true
+  # The same model for Fisher scoring (each learner gets its own model instance; a second node
+  # keeps the chains apart in the outputs).
+  model_scoring:
+    plugin: model.loose_ins_gps
+    params:
+      start_from_alignment: true
   ukf:  { plugin: filter.ukf }
+  ukf_scoring: { plugin: filter.ukf }
+  scoring:
+    plugin: learner.scoring
+    params:
+      max_iterations: 30
+      relinearize_every: 1
   urts: { plugin: smoother.urts }
   em:
     plugin: learner.em
@@ -49,6 +68,7 @@ nodes:
 edges:
   - data -> model -> ukf -> urts -> em -> estimates
   - em -> summary
+  - data -> model_scoring -> ukf_scoring -> scoring -> summary
 experiment:
   mode: single
   seed: 1

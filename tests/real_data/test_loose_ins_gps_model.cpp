@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "estgraph/error.hpp"
+#include "estgraph/navigation/earth_model.hpp"
+#include "estgraph/navigation/ins_solution_model.hpp"
 #include "ins_gnss_files_source.hpp"
 #include "loose_ins_gps_model.hpp"
 
@@ -128,6 +130,69 @@ TEST(LooseInsGpsModel, LeverArmAndOutages) {
   bad << 5.0, 1.0;
   EXPECT_THROW(plugins::LooseInsGpsModel(make_parameters<plugins::LooseInsGpsModel>({{"outages", Value::from_matrix(bad)}})),
                ConfigError);
+}
+
+TEST(LooseInsGpsModel, PositionSigmaFloorRaisesOnlyTheSmallerSigmas) {
+  plugins::LooseInsGpsModel plain(make_parameters<plugins::LooseInsGpsModel>({}));
+  plain.bind(drive());
+  plugins::LooseInsGpsModel floored(make_parameters<plugins::LooseInsGpsModel>(
+      {{"position_sigma_floor", Value::from_vector(Eigen::Vector3d(0.02, 0.005, 0.03))}}));
+  floored.bind(drive());
+  const navigation::EarthModel& earth = navigation::EarthModel::wgs84();
+  for (int t : {1, 700, floored.epoch_count()}) {
+    const navigation::GeodeticPosition at = earth.ecef_to_geodetic(plain.measurement(t));
+    const Eigen::Matrix3d C = earth.C_n_e(at.latitude, at.longitude);
+    const Eigen::Matrix3d given = C.transpose() * plain.measurement_noise(t) * C;
+    const Eigen::Matrix3d raised = C.transpose() * floored.measurement_noise(t) * C;
+    EXPECT_NEAR(raised(0, 0), std::max(given(0, 0), 0.02 * 0.02), 1e-12) << t;
+    EXPECT_NEAR(raised(1, 1), given(1, 1), 1e-12) << t;  // sde ~ 1 cm > 5 mm: kept
+    EXPECT_NEAR(raised(2, 2), 0.03 * 0.03, 1e-12) << t;
+    EXPECT_GT(raised(0, 0), given(0, 0)) << t;
+  }
+}
+
+TEST(LooseInsGpsModel, PositionSigmaFloorBadValuesAreOneLineErrors) {
+  const auto message = [](const Value& v) {
+    try {
+      plugins::LooseInsGpsModel model(make_parameters<plugins::LooseInsGpsModel>({{"position_sigma_floor", v}}));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string two = message(Value::from_vector(Eigen::Vector2d(0.01, 0.02)));
+  EXPECT_NE(two.find("position_sigma_floor"), std::string::npos) << two;
+  EXPECT_NE(two.find("one number (all axes) or a list of 3"), std::string::npos) << two;
+  const std::string negative = message(Value::from_vector(Eigen::Vector3d(0.01, -0.02, 0.03)));
+  EXPECT_NE(negative.find("every sigma must be finite and > 0"), std::string::npos) << negative;
+  EXPECT_EQ(negative.find('\n'), std::string::npos) << negative;
+}
+
+TEST(LooseInsGpsModel, ProvidesTheInsSolutionForSinks) {
+  plugins::LooseInsGpsModel model(make_parameters<plugins::LooseInsGpsModel>({}));
+  const Model& as_model = model;
+  const auto* solution = dynamic_cast<const navigation::InsSolutionModel*>(&as_model);
+  ASSERT_NE(solution, nullptr);
+  EXPECT_THROW(solution->ins_solution(), DataError);  // not bound yet
+  model.bind(drive());
+  ASSERT_EQ(static_cast<int>(solution->ins_solution().size()), model.epoch_count() + 1);
+  EXPECT_EQ(solution->antenna_lever_arm(), Eigen::Vector3d(0, -0.05, 0));
+  // At X = 0 the antenna position of the nominal INS is the model's predicted fix.
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Zero(9, 1);
+  Eigen::MatrixXd y(3, 1);
+  for (int t : {1, 1000, model.epoch_count()}) {
+    model.measure(t, x, y);
+    const Eigen::Vector3d a =
+        navigation::antenna_position_ecef(solution->ins_solution()[static_cast<std::size_t>(t)], Eigen::Vector3d(0, -0.05, 0));
+    EXPECT_LT((a - y.col(0)).norm(), 1e-6) << t;
+  }
+  // A correction moves the position by the error state: 1e-6 rad of latitude is ~6.4 m north.
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(9);
+  dx(6) = 1e-6;
+  const navigation::NavigationState& n = solution->ins_solution()[5];
+  const navigation::NavigationState c = navigation::corrected_ins_state(n, dx);
+  EXPECT_DOUBLE_EQ(c.latitude, n.latitude + 1e-6);
+  EXPECT_DOUBLE_EQ(c.height, n.height);
 }
 
 }  // namespace

@@ -56,6 +56,9 @@ PluginManifest LooseInsGpsModel::manifest() {
              "Gyro white noise sigma per IMU sample; default: attribute imu.gyro_noise");
   s.optional("lever_arm", ParameterType::Vector, "m",
              "IMU -> antenna, body axes (forward, right, down); default: attribute gnss.lever_arm, else 0");
+  s.optional("position_sigma_floor", ParameterType::Vector, "m",
+             "Lower bound of the fix standard deviations, one number (all axes) or [north, east, down]; default: "
+             "the fix sigmas as given (sdn/sde/sdu)");
   s.optional("prior_position_sigma", ParameterType::Vector, "m",
              "Prior sigma of the initial position error, NED; default: attribute initial.error_sigma.position, else 10");
   s.optional("prior_velocity_sigma", ParameterType::Vector, "m/s",
@@ -82,6 +85,7 @@ LooseInsGpsModel::LooseInsGpsModel(const Parameters& params) : node_(params.node
     if (v.size() != 3 || !v.allFinite()) params.fail("lever_arm", "must be 3 finite numbers (m)");
     lever_arm_parameter_ = Eigen::Vector3d(v);
   }
+  position_sigma_floor_ = optional_sigma3(params, "position_sigma_floor");
   prior_position_sigma_ = optional_sigma3(params, "prior_position_sigma");
   prior_velocity_sigma_ = optional_sigma3(params, "prior_velocity_sigma");
   prior_attitude_sigma_ = optional_sigma3(params, "prior_attitude_sigma");
@@ -183,6 +187,17 @@ void LooseInsGpsModel::read(const DataSet& d) {
       throw DataError(what_ + ", epoch " + std::to_string(t) + ": the fix or its covariance is not finite");
     e.y = source.y;
     e.measurement_noise = 0.5 * (source.auxiliary + source.auxiliary.transpose());
+    if (position_sigma_floor_) {
+      const nav::EarthModel& earth = nav::EarthModel::wgs84();
+      const nav::GeodeticPosition at = earth.ecef_to_geodetic(e.y);
+      const Eigen::Matrix3d C_n_e = earth.C_n_e(at.latitude, at.longitude);
+      Eigen::Matrix3d R_ned = C_n_e.transpose() * e.measurement_noise * C_n_e;
+      for (int i = 0; i < 3; ++i) {
+        const double floor = (*position_sigma_floor_)(i) * (*position_sigma_floor_)(i);
+        if (R_ned(i, i) < floor) R_ned(i, i) = floor;  // adds to the variance: stays positive definite
+      }
+      e.measurement_noise = C_n_e * R_ned * C_n_e.transpose();
+    }
   }
 
   const nav::NavigationState& p0 = linearizer_.initial_state();
@@ -224,6 +239,11 @@ void LooseInsGpsModel::update_offsets() {
     c_theta.noalias() = e.parameter_matrix * theta_;
     e.offset = e.known_input - c_theta;
   }
+}
+
+const std::vector<nav::NavigationState>& LooseInsGpsModel::ins_solution() const {
+  if (!linearization_) throw DataError("node '" + node_ + "' (" + kPlugin + "): the model is not bound to a data set");
+  return linearization_->ins_at_epochs;
 }
 
 const DataSet& LooseInsGpsModel::data() const {

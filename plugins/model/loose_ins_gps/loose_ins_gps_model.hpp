@@ -20,6 +20,9 @@
 /// map (GeographicLib) and l_b the lever arm IMU → antenna in body axes (the attitude error's
 /// effect on the lever arm, |ρ|·|l_b|, is neglected: 1.5 mm for 5 cm and 30 mrad). Epochs in
 /// one of the `outages` windows (seconds after t_0) have no measurement: the INS coasts there.
+/// R_t = the fix covariance, its north/east/down standard deviations raised to at least
+/// `position_sigma_floor` when given (RTK σ of a few mm ignore multipath, antenna phase-centre
+/// variation and the IMU-GNSS time alignment; docs/real_data.md).
 ///
 /// Capabilities: LinearDynamics, Jacobians (A_t; the analytic position Jacobian), Relinearization.
 /// No truth on real data: true_states() is empty.
@@ -33,12 +36,17 @@
 #include "estgraph/model.hpp"
 #include "estgraph/navigation/earth_model.hpp"
 #include "estgraph/navigation/ins_error_state_linearizer.hpp"
+#include "estgraph/navigation/ins_solution_model.hpp"
 #include "estgraph/navigation/navigation_state.hpp"
 #include "estgraph/plugin.hpp"
 
 namespace estgraph::plugins {
 
-class LooseInsGpsModel final : public Model, public LinearDynamics, public Jacobians, public Relinearization {
+class LooseInsGpsModel final : public Model,
+                               public LinearDynamics,
+                               public Jacobians,
+                               public Relinearization,
+                               public navigation::InsSolutionModel {
  public:
   static constexpr int kStateDimension = 9;
   static constexpr int kParameterDimension = 6;
@@ -89,7 +97,8 @@ class LooseInsGpsModel final : public Model, public LinearDynamics, public Jacob
   void relinearize(const Eigen::VectorXd& theta_reference) override;
 
   /// The nominal INS at epochs 0..T of the current linearisation point: true ≈ INS + X̂.
-  const std::vector<navigation::NavigationState>& ins_solution() const { return linearization_->ins_at_epochs; }
+  const std::vector<navigation::NavigationState>& ins_solution() const override;
+  Eigen::Vector3d antenna_lever_arm() const override { return lever_arm_; }
   const Eigen::Vector3d& lever_arm() const { return lever_arm_; }
 
  private:
@@ -113,6 +122,7 @@ class LooseInsGpsModel final : public Model, public LinearDynamics, public Jacob
 
   std::string node_;
   std::optional<Eigen::Vector3d> lever_arm_parameter_;
+  std::optional<Eigen::Vector3d> position_sigma_floor_;
   std::optional<Eigen::Vector3d> prior_position_sigma_, prior_velocity_sigma_, prior_attitude_sigma_;
   Eigen::MatrixXd outages_;  ///< k x 2, seconds after t_0
   Eigen::VectorXd theta_;
