@@ -25,3 +25,12 @@ target_include_directories(test_loose_ins_gps_model PRIVATE ${LOOSE_INS_GPS_DIR}
 target_link_libraries(test_loose_ins_gps_model PRIVATE estgraph_navigation GTest::gtest_main)
 target_compile_definitions(test_loose_ins_gps_model PRIVATE ESTGRAPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_loose_ins_gps_model DISCOVERY_TIMEOUT 60)
+# sink.outage_test (compiled in) with model.loose_ins_gps on drive-0708.
+set(OUTAGE_TEST_DIR ${PROJECT_SOURCE_DIR}/plugins/sink/outage_test)
+add_executable(test_outage_test_sink test_outage_test_sink.cpp ${OUTAGE_TEST_DIR}/outage_test_sink.cpp
+  ${LOOSE_INS_GPS_DIR}/loose_ins_gps_model.cpp ${INS_GNSS_FILES_DIR}/ins_gnss_files_source.cpp)
+target_include_directories(test_outage_test_sink PRIVATE ${OUTAGE_TEST_DIR} ${LOOSE_INS_GPS_DIR} ${INS_GNSS_FILES_DIR}
+  ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(test_outage_test_sink PRIVATE estgraph_navigation GTest::gtest_main)
+target_compile_definitions(test_outage_test_sink PRIVATE ESTGRAPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_outage_test_sink DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,3 @@
+#include "outage_test_sink.hpp"
+
+ESTGRAPH_PLUGIN(estgraph::plugins::OutageTestSink)
