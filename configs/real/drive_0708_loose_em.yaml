@@ -65,10 +65,16 @@ nodes:
   # Theta-hat with its Cramer-Rao standard errors (metrics.csv: em.theta.*, em.theta_crlb_sigma.*).
   summary:
     plugin: sink.summary_metrics
+  # The smoothed solution as RTKLIB .pos (rtkplot), KML and a PNG against the RTK track; Theta-hat
+  # with its CRLB sigmas (<chain>_theta.md).
+  solution:
+    plugin: sink.navigation_solution
 edges:
   - data -> model -> ukf -> urts -> em -> estimates
   - em -> summary
+  - em -> solution
   - data -> model_scoring -> ukf_scoring -> scoring -> summary
+  - scoring -> solution
 experiment:
   mode: single
   seed: 1

@@ -34,3 +34,14 @@ target_include_directories(test_outage_test_sink PRIVATE ${OUTAGE_TEST_DIR} ${LO
 target_link_libraries(test_outage_test_sink PRIVATE estgraph_navigation GTest::gtest_main)
 target_compile_definitions(test_outage_test_sink PRIVATE ESTGRAPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_outage_test_sink DISCOVERY_TIMEOUT 60)
+
+# sink.navigation_solution (compiled in) with model.loose_ins_gps on drive-0708.
+set(NAVIGATION_SOLUTION_DIR ${PROJECT_SOURCE_DIR}/plugins/sink/navigation_solution)
+add_executable(test_navigation_solution_sink test_navigation_solution_sink.cpp
+  ${NAVIGATION_SOLUTION_DIR}/navigation_solution_sink.cpp ${LOOSE_INS_GPS_DIR}/loose_ins_gps_model.cpp
+  ${INS_GNSS_FILES_DIR}/ins_gnss_files_source.cpp)
+target_include_directories(test_navigation_solution_sink PRIVATE ${NAVIGATION_SOLUTION_DIR} ${LOOSE_INS_GPS_DIR}
+  ${INS_GNSS_FILES_DIR} ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(test_navigation_solution_sink PRIVATE estgraph_navigation GTest::gtest_main)
+target_compile_definitions(test_navigation_solution_sink PRIVATE ESTGRAPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_navigation_solution_sink DISCOVERY_TIMEOUT 60)

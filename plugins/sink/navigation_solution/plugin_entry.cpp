@@ -1,0 +1,3 @@
+#include "navigation_solution_sink.hpp"
+
+ESTGRAPH_PLUGIN(estgraph::plugins::NavigationSolutionSink)
