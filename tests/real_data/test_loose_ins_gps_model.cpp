@@ -4,56 +4,16 @@
 #include <cmath>
 
 #include "estgraph/error.hpp"
-#include "ins_gnss_files_source.hpp"
+#include "estgraph/navigation/earth_model.hpp"
+#include "estgraph/navigation/ins_solution_model.hpp"
+#include "drive_0708_fixture.hpp"
 #include "loose_ins_gps_model.hpp"
 
 namespace estgraph {
 namespace {
 
-const std::string kData = ESTGRAPH_TEST_DATA_DIR;
-
-Value strings(std::vector<std::string> names) {
-  Value::List items;
-  for (auto& n : names) items.push_back(Value::string(n));
-  return Value::list(items);
-}
-
-template <typename Plugin>
-Parameters make_parameters(const std::map<std::string, Value>& given) {
-  const PluginManifest manifest = Plugin::manifest();
-  std::map<std::string, Value> values;
-  for (const ParameterSpec& spec : manifest.parameters.specs()) {
-    auto it = given.find(spec.name);
-    values[spec.name] = it != given.end() ? it->second : spec.default_value.value_or(Value());
-  }
-  return Parameters("model", values);
-}
-
-DataSetPtr drive() {
-  static DataSetPtr data = [] {
-    const std::string d = kData + "/drive-0708/";
-    plugins::InsGnssFilesSource source(make_parameters<plugins::InsGnssFilesSource>(
-        {{"imu", Value::string(d + "imu_1934.csv")},
-         {"imu_fields", strings({"acc_x", "acc_y", "acc_z", "gyro_x", "gyro_y", "gyro_z", "t"})},
-         {"imu_kind", Value::string("rates")},
-         {"accelerometer_unit", Value::string("g")},
-         {"gyro_unit", Value::string("deg/s")},
-         {"imu_time_scale", Value::real(1e-3)},
-         {"imu_time_tag", Value::string(d + "imu_1934.csv.tag")},
-         {"imu_time_offset", Value::real(-0.125)},
-         {"mounting_rpy_deg", Value::from_vector(Eigen::Vector3d(180, 0, 180))},
-         {"misalignment_rpy_deg", Value::from_vector(Eigen::Vector3d(-0.29, -6.60, 5.35))},
-         {"accelerometer_noise_density", Value::real(70.0)},
-         {"gyro_noise_density", Value::real(0.0038)},
-         {"gnss_solution", Value::string(d + "gnss_1934_sf.pos")},
-         {"lever_arm", Value::from_vector(Eigen::Vector3d(0, -0.05, 0))}}));
-    NullReporter reporter;
-    RunContext context;
-    context.reporter = &reporter;
-    return source.generate(context);
-  }();
-  return data;
-}
+using test_support::drive;
+using test_support::make_parameters;
 
 TEST(LooseInsGpsModel, RelinearizeEqualsAFreshBindBitForBit) {
   const Eigen::VectorXd theta_ref = (Eigen::VectorXd(6) << 0.02, -0.03, 0.05, 1e-3, -2e-3, 5e-4).finished();
@@ -128,6 +88,69 @@ TEST(LooseInsGpsModel, LeverArmAndOutages) {
   bad << 5.0, 1.0;
   EXPECT_THROW(plugins::LooseInsGpsModel(make_parameters<plugins::LooseInsGpsModel>({{"outages", Value::from_matrix(bad)}})),
                ConfigError);
+}
+
+TEST(LooseInsGpsModel, PositionSigmaFloorRaisesOnlyTheSmallerSigmas) {
+  plugins::LooseInsGpsModel plain(make_parameters<plugins::LooseInsGpsModel>({}));
+  plain.bind(drive());
+  plugins::LooseInsGpsModel floored(make_parameters<plugins::LooseInsGpsModel>(
+      {{"position_sigma_floor", Value::from_vector(Eigen::Vector3d(0.02, 0.005, 0.03))}}));
+  floored.bind(drive());
+  const navigation::EarthModel& earth = navigation::EarthModel::wgs84();
+  for (int t : {1, 700, floored.epoch_count()}) {
+    const navigation::GeodeticPosition at = earth.ecef_to_geodetic(plain.measurement(t));
+    const Eigen::Matrix3d C = earth.C_n_e(at.latitude, at.longitude);
+    const Eigen::Matrix3d given = C.transpose() * plain.measurement_noise(t) * C;
+    const Eigen::Matrix3d raised = C.transpose() * floored.measurement_noise(t) * C;
+    EXPECT_NEAR(raised(0, 0), std::max(given(0, 0), 0.02 * 0.02), 1e-12) << t;
+    EXPECT_NEAR(raised(1, 1), given(1, 1), 1e-12) << t;  // sde ~ 1 cm > 5 mm: kept
+    EXPECT_NEAR(raised(2, 2), 0.03 * 0.03, 1e-12) << t;
+    EXPECT_GT(raised(0, 0), given(0, 0)) << t;
+  }
+}
+
+TEST(LooseInsGpsModel, PositionSigmaFloorBadValuesAreOneLineErrors) {
+  const auto message = [](const Value& v) {
+    try {
+      plugins::LooseInsGpsModel model(make_parameters<plugins::LooseInsGpsModel>({{"position_sigma_floor", v}}));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string two = message(Value::from_vector(Eigen::Vector2d(0.01, 0.02)));
+  EXPECT_NE(two.find("position_sigma_floor"), std::string::npos) << two;
+  EXPECT_NE(two.find("one number (all axes) or a list of 3"), std::string::npos) << two;
+  const std::string negative = message(Value::from_vector(Eigen::Vector3d(0.01, -0.02, 0.03)));
+  EXPECT_NE(negative.find("every sigma must be finite and > 0"), std::string::npos) << negative;
+  EXPECT_EQ(negative.find('\n'), std::string::npos) << negative;
+}
+
+TEST(LooseInsGpsModel, ProvidesTheInsSolutionForSinks) {
+  plugins::LooseInsGpsModel model(make_parameters<plugins::LooseInsGpsModel>({}));
+  const Model& as_model = model;
+  const auto* solution = dynamic_cast<const navigation::InsSolutionModel*>(&as_model);
+  ASSERT_NE(solution, nullptr);
+  EXPECT_THROW(solution->ins_solution(), DataError);  // not bound yet
+  model.bind(drive());
+  ASSERT_EQ(static_cast<int>(solution->ins_solution().size()), model.epoch_count() + 1);
+  EXPECT_EQ(solution->antenna_lever_arm(), Eigen::Vector3d(0, -0.05, 0));
+  // At X = 0 the antenna position of the nominal INS is the model's predicted fix.
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Zero(9, 1);
+  Eigen::MatrixXd y(3, 1);
+  for (int t : {1, 1000, model.epoch_count()}) {
+    model.measure(t, x, y);
+    const Eigen::Vector3d a =
+        navigation::antenna_position_ecef(solution->ins_solution()[static_cast<std::size_t>(t)], Eigen::Vector3d(0, -0.05, 0));
+    EXPECT_LT((a - y.col(0)).norm(), 1e-6) << t;
+  }
+  // A correction moves the position by the error state: 1e-6 rad of latitude is ~6.4 m north.
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(9);
+  dx(6) = 1e-6;
+  const navigation::NavigationState& n = solution->ins_solution()[5];
+  const navigation::NavigationState c = navigation::corrected_ins_state(n, dx);
+  EXPECT_DOUBLE_EQ(c.latitude, n.latitude + 1e-6);
+  EXPECT_DOUBLE_EQ(c.height, n.height);
 }
 
 }  // namespace
