@@ -383,6 +383,12 @@ void TightInsGpsModel::truth() {
         nav::ins_error_state(true_at_epochs_[k], linearization_->ins_at_epochs[k]);
 }
 
+const std::vector<nav::NavigationState>& TightInsGpsModel::ins_solution() const {
+  if (!linearization_)
+    throw DataError("node '" + node_ + "' (model.tight_ins_gps): ins_solution(): the model is not bound to a data set");
+  return linearization_->ins_at_epochs;
+}
+
 const DataSet& TightInsGpsModel::data() const {
   if (!data_) throw DataError("node '" + node_ + "' (model.tight_ins_gps): the model is not bound to a data set");
   return *data_;

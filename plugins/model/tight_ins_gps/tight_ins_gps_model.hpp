@@ -70,13 +70,18 @@
 #include "estgraph/navigation/ins_error_discretization.hpp"
 #include "estgraph/navigation/ins_error_state_linearizer.hpp"
 #include "estgraph/navigation/ins_linearization_cache.hpp"
+#include "estgraph/navigation/ins_solution_model.hpp"
 #include "estgraph/navigation/navigation_state.hpp"
 #include "estgraph/navigation/strapdown_mechanization.hpp"
 #include "estgraph/plugin.hpp"
 
 namespace estgraph::plugins {
 
-class TightInsGpsModel final : public Model, public LinearDynamics, public Jacobians, public Relinearization {
+class TightInsGpsModel final : public Model,
+                               public LinearDynamics,
+                               public Jacobians,
+                               public Relinearization,
+                               public navigation::InsSolutionModel {
  public:
   static constexpr int kStateDimension = 11;
   static constexpr int kParameterDimension = 6;
@@ -139,9 +144,11 @@ class TightInsGpsModel final : public Model, public LinearDynamics, public Jacob
 
   /// The nominal INS solution at epochs 0..T (after bind(), of the current linearisation
   /// point), e.g. to turn estimated errors into a navigation solution: true ≈ INS + X̂.
-  const std::vector<navigation::NavigationState>& ins_solution() const { return linearization_->ins_at_epochs; }
+  /// DataError when the model is not bound.
+  const std::vector<navigation::NavigationState>& ins_solution() const override;
   /// l_b, IMU → antenna in body axes (m), after bind().
   const Eigen::Vector3d& lever_arm() const { return lever_arm_; }
+  Eigen::Vector3d antenna_lever_arm() const override { return lever_arm_; }  // InsSolutionModel
 
  private:
   struct Epoch {
