@@ -1,12 +1,11 @@
 #include "estgraph/framework/graph.hpp"
 
-#include <fstream>
 #include <limits>
-#include <regex>
-#include <sstream>
 
 #include "estgraph/framework/close_names.hpp"
 #include "estgraph/framework/yaml_value.hpp"
+#include "estgraph/input_file.hpp"
+#include "estgraph/printable_text.hpp"
 
 namespace estgraph::framework {
 
@@ -51,9 +50,25 @@ std::vector<std::pair<std::string, SourceLocation>> split_edge_chain(const std::
 
 namespace {
 
-const std::regex& identifier() {
-  static const std::regex re("[A-Za-z_][A-Za-z0-9_]*");
-  return re;
+bool is_letter(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+// Hand-written, not std::regex: the latter recurses per character and overflows the stack on a
+// name of a few tens of thousands of characters.
+bool is_identifier(const std::string& name) {
+  if (name.empty() || !(is_letter(name[0]) || name[0] == '_')) return false;
+  for (char c : name)
+    if (!(is_letter(c) || is_digit(c) || c == '_')) return false;
+  return true;
+}
+
+// A graph name names the results folder: letters, digits and _ . + - only ("." and ".." alone
+// are not names).
+bool is_graph_name(const std::string& name) {
+  if (name.empty() || name == "." || name == "..") return false;
+  for (char c : name)
+    if (!(is_letter(c) || is_digit(c) || c == '_' || c == '.' || c == '+' || c == '-')) return false;
+  return true;
 }
 
 /// Reports keys of `map` that are not in `allowed`.
@@ -72,7 +87,7 @@ void check_keys(const Value& map, const std::vector<std::string>& allowed, const
 bool expect_kind(const Value& v, Value::Kind kind, const std::string& what, Diagnostics& diagnostics) {
   if (v.kind() == kind) return true;
   diagnostics.error(v.location(), what + ": expected " + Value::kind_name(kind) + ", got " + Value::kind_name(v.kind()) +
-                                      (v.kind() == Value::Kind::String ? " '" + v.as_string() + "'" : ""));
+                                      (v.kind() == Value::Kind::String ? " '" + printable_text(v.as_string()) + "'" : ""));
   return false;
 }
 
@@ -80,7 +95,7 @@ std::optional<std::int64_t> read_integer(const Value& v, const std::string& what
                                          Diagnostics& diagnostics) {
   if (v.kind() != Value::Kind::Integer) {
     diagnostics.error(v.location(), what + ": expected an integer >= " + std::to_string(minimum) + ", got " +
-                                        Value::kind_name(v.kind()) + (v.is_null() ? "" : " " + v.to_string()));
+                                        Value::kind_name(v.kind()) + (v.is_null() ? "" : " " + printable_text(v.to_string())));
     return std::nullopt;
   }
   if (v.as_integer() < minimum) {
@@ -91,15 +106,17 @@ std::optional<std::int64_t> read_integer(const Value& v, const std::string& what
   return v.as_integer();
 }
 
-bool is_quoted_at(const std::string& text, const SourceLocation& where) {
-  if (where.line <= 0 || where.column <= 0) return false;
-  std::size_t pos = 0;
-  for (int line = 1; line < where.line && pos != std::string::npos; ++line) {
-    pos = text.find('\n', pos);
-    if (pos != std::string::npos) ++pos;
-  }
-  if (pos == std::string::npos) return false;
-  pos += static_cast<std::size_t>(where.column - 1);
+/// Offsets of the first character of each line (line 1 at index 0).
+std::vector<std::size_t> line_starts(const std::string& text) {
+  std::vector<std::size_t> starts{0};
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if (text[i] == '\n') starts.push_back(i + 1);
+  return starts;
+}
+
+bool is_quoted_at(const std::string& text, const std::vector<std::size_t>& starts, const SourceLocation& where) {
+  if (where.line <= 0 || where.column <= 0 || static_cast<std::size_t>(where.line) > starts.size()) return false;
+  const std::size_t pos = starts[static_cast<std::size_t>(where.line - 1)] + static_cast<std::size_t>(where.column - 1);
   return pos < text.size() && (text[pos] == '"' || text[pos] == '\'');
 }
 
@@ -109,8 +126,8 @@ void read_nodes(const Value& nodes, Graph& graph, Diagnostics& diagnostics) {
     GraphNode n;
     n.name = name;
     n.location = node.location();
-    if (!std::regex_match(name, identifier()))
-      diagnostics.error(node.location(), "node name '" + name +
+    if (!is_identifier(name))
+      diagnostics.error(node.location(), "node name '" + printable_text(name) +
                                              "' is not valid: expected letters, digits and '_', not starting with a digit");
     if (node.kind() == Value::Kind::String) {  // shorthand `kf: filter.kalman`
       n.plugin = node.as_string();
@@ -151,21 +168,22 @@ void read_edges(const Value& edges, Graph& graph, Diagnostics& diagnostics) {
   } else if (expect_kind(edges, Value::Kind::List, "'edges' (a list of \"a -> b\" strings)", diagnostics)) {
     chains = edges.as_list();
   }
+  const std::vector<std::size_t> starts = chains.empty() ? std::vector<std::size_t>{} : line_starts(graph.text);
   for (const Value& chain : chains) {
     if (chain.kind() != Value::Kind::String) {
       diagnostics.error(chain.location(), "edge: expected a string \"a -> b\" (chains \"a -> b -> c\" allowed), got " +
                                               std::string(Value::kind_name(chain.kind())));
       continue;
     }
-    const auto names = split_edge_chain(chain.as_string(), chain.location(), is_quoted_at(graph.text, chain.location()));
+    const auto names = split_edge_chain(chain.as_string(), chain.location(), is_quoted_at(graph.text, starts, chain.location()));
     if (names.size() < 2) {
-      diagnostics.error(chain.location(), "edge '" + chain.as_string() + "': expected \"a -> b\" (at least two node names joined by '->')");
+      diagnostics.error(chain.location(), "edge '" + printable_text(chain.as_string()) + "': expected \"a -> b\" (at least two node names joined by '->')");
       continue;
     }
     bool ok = true;
     for (const auto& [name, where] : names)
       if (name.empty()) {
-        diagnostics.error(where, "edge '" + chain.as_string() + "': empty node name (expected \"a -> b\")");
+        diagnostics.error(where, "edge '" + printable_text(chain.as_string()) + "': empty node name (expected \"a -> b\")");
         ok = false;
       }
     if (!ok) continue;
@@ -194,7 +212,7 @@ void read_experiment(const Value& experiment, Graph& graph, Diagnostics& diagnos
     spec.mode_location = mode->location();
     const std::vector<std::string> modes = {"single", "monte_carlo"};
     if (mode->kind() != Value::Kind::String || (mode->as_string() != "single" && mode->as_string() != "monte_carlo")) {
-      const std::string given = mode->kind() == Value::Kind::String ? mode->as_string() : mode->to_string();
+      const std::string given = printable_text(mode->kind() == Value::Kind::String ? mode->as_string() : mode->to_string());
       diagnostics.error(mode->location(), "experiment.mode: expected one of single, monte_carlo, got '" + given + "'" +
                                               did_you_mean(given, modes));
     } else {
@@ -229,7 +247,7 @@ void read_experiment(const Value& experiment, Graph& graph, Diagnostics& diagnos
       const std::size_t dot = text.find('.');
       if (dot == std::string::npos || dot == 0 || dot + 1 == text.size()) {
         diagnostics.error(parameter->location(), "experiment.sweep.parameter: expected \"node.param\", got " +
-                                                     parameter->to_string());
+                                                     printable_text(parameter->to_string()));
         ok = false;
       } else {
         s.node = text.substr(0, dot);
@@ -281,7 +299,7 @@ Graph read_graph_text(const std::string& text, const std::string& file, const fs
   if (version == nullptr) {
     diagnostics.error(top, "missing key 'estgraph' (the graph format version; expected 'estgraph: 1')");
   } else if (version->kind() != Value::Kind::Integer || version->as_integer() != kGraphFormatVersion) {
-    diagnostics.error(version->location(), "estgraph: graph format version " + version->to_string() +
+    diagnostics.error(version->location(), "estgraph: graph format version " + printable_text(version->to_string()) +
                                                " is not supported; this host reads version " +
                                                std::to_string(kGraphFormatVersion));
   } else {
@@ -292,8 +310,16 @@ Graph read_graph_text(const std::string& text, const std::string& file, const fs
   if (const Value* name = root.find("name"))
     if (expect_kind(*name, Value::Kind::String, "name", diagnostics)) {
       graph.name = name->as_string();
-      if (!std::regex_match(graph.name, std::regex("[A-Za-z0-9_.+-]+")))
-        diagnostics.error(name->location(), "name '" + graph.name + "': expected letters, digits and _ . + - (it names the results folder)");
+      // It names the results folder: a folder name has at most 255 bytes, with room to spare
+      // for the temporary sibling a campaign is written to.
+      constexpr std::size_t kMaxGraphNameLength = 128;
+      if (!is_graph_name(graph.name))
+        diagnostics.error(name->location(), "name '" + printable_text(graph.name) +
+                                                "': expected letters, digits and _ . + - (it names the results folder)");
+      else if (graph.name.size() > kMaxGraphNameLength)
+        diagnostics.error(name->location(), "name '" + printable_text(graph.name, 40) + "': " +
+                                                std::to_string(graph.name.size()) + " characters, at most " +
+                                                std::to_string(kMaxGraphNameLength) + " (it names the results folder)");
     }
   if (const Value* description = root.find("description"))
     if (expect_kind(*description, Value::Kind::String, "description", diagnostics)) graph.description = description->as_string();
@@ -335,18 +361,22 @@ Graph read_graph_text(const std::string& text, const std::string& file, const fs
 }
 
 Graph read_graph_file(const fs::path& file, Diagnostics& diagnostics) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    diagnostics.error(SourceLocation{file.string(), 0, 0}, "cannot open the graph file for reading");
+  std::string text;
+  try {
+    text = read_regular_input_file(file, "the graph file", kMaxConfigFileBytes);
+  } catch (const DataError& e) {
+    // "<path>: cannot open the graph file: <problem>"; the location carries the path.
+    std::string problem = e.what();
+    const std::string prefix = file.string() + ": cannot open the graph file: ";
+    if (problem.compare(0, prefix.size(), prefix) == 0) problem.erase(0, prefix.size());
+    diagnostics.error(SourceLocation{file.string(), 0, 0}, "cannot open the graph file for reading: " + problem);
     Graph graph;
     graph.file = file.string();
     return graph;
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
   std::error_code ec;
   fs::path absolute = fs::absolute(file, ec);
-  return read_graph_text(buffer.str(), file.string(), (ec ? file : absolute).parent_path().lexically_normal(),
+  return read_graph_text(text, file.string(), (ec ? file : absolute).parent_path().lexically_normal(),
                          diagnostics);
 }
 

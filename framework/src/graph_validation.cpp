@@ -1,15 +1,17 @@
 #include "estgraph/framework/graph_validation.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <functional>
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include "estgraph/error.hpp"
 #include "estgraph/framework/close_names.hpp"
 #include "estgraph/framework/yaml_value.hpp"
+#include "estgraph/printable_text.hpp"
 
 namespace estgraph::framework {
 
@@ -140,13 +142,26 @@ std::string describe_parameter_type(const ParameterSpec& spec) {
 }
 
 bool split_leading_location(const std::string& message, SourceLocation& where, std::string& rest) {
-  static const std::regex re("^([^\\s:][^:]*):([0-9]+):([0-9]+): ([\\s\\S]*)$");
-  std::smatch m;
-  if (!std::regex_match(message, m, re)) return false;
-  where.file = m[1];
-  where.line = std::stoi(m[2]);
-  where.column = std::stoi(m[3]);
-  rest = m[4];
+  // "file:line:column: rest", checked by hand: std::regex recurses per character and overflows
+  // the stack on a long message (one quoting a long value).
+  const std::size_t colon = message.find(':');
+  if (colon == 0 || colon == std::string::npos || std::isspace(static_cast<unsigned char>(message[0]))) return false;
+  const auto number_at = [&](std::size_t begin, int& value) -> std::size_t {
+    std::size_t end = begin;
+    while (end < message.size() && message[end] >= '0' && message[end] <= '9') ++end;
+    if (end == begin || std::from_chars(message.data() + begin, message.data() + end, value).ec != std::errc())
+      return std::string::npos;
+    return end;
+  };
+  int line = 0, column = 0;
+  const std::size_t line_end = number_at(colon + 1, line);
+  if (line_end == std::string::npos || line_end >= message.size() || message[line_end] != ':') return false;
+  const std::size_t column_end = number_at(line_end + 1, column);
+  if (column_end == std::string::npos || message.compare(column_end, 2, ": ") != 0) return false;
+  where.file = message.substr(0, colon);
+  where.line = line;
+  where.column = column;
+  rest = message.substr(column_end + 2);
   return true;
 }
 
@@ -304,7 +319,16 @@ std::optional<std::map<std::string, Value>> validate_parameters(const std::strin
 
 std::vector<ParameterOverride> parse_overrides(const std::vector<std::string>& arguments, Diagnostics& diagnostics) {
   std::vector<ParameterOverride> out;
+  // Every value parsed from an argument carries the argument as its location: bounding the
+  // argument bounds that copying (docs/limits.md).
+  constexpr std::size_t kMaxSetArgumentBytes = 4096;
   for (const std::string& argument : arguments) {
+    if (argument.size() > kMaxSetArgumentBytes) {
+      diagnostics.error(SourceLocation{"--set " + printable_text(argument, 60), 0, 0},
+                        "the argument is " + std::to_string(argument.size()) + " bytes, more than the limit of " +
+                            std::to_string(kMaxSetArgumentBytes) + " (write large values in the graph file)");
+      continue;
+    }
     const SourceLocation where{"--set " + argument, 0, 0};
     const std::size_t equals = argument.find('=');
     const std::string key = argument.substr(0, equals);

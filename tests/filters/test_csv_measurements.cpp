@@ -155,7 +155,7 @@ TEST(CsvMeasurements, MalformedInputNamesFileLineAndColumn) {
   EXPECT_TRUE(contains(e, "long_bad_id.csv:3:3: id '2.5' is not a non-negative integer")) << e;
 
   e = error_of(std::filesystem::temp_directory_path() / "estgraph_no_such_file.csv");
-  EXPECT_TRUE(contains(e, "estgraph_no_such_file.csv: cannot open the CSV file (no such file)")) << e;
+  EXPECT_TRUE(contains(e, "estgraph_no_such_file.csv: cannot open the CSV file: no such file")) << e;
 
   EXPECT_THROW(make<CsvMeasurementsSource>({{"path", text("x.csv")}, {"truth_columns", names({"a"})},
                                             {"initial_time", real(0.0)}}),
@@ -194,4 +194,29 @@ TEST(CsvMeasurements, RoundTripOfASimulatedTrackGivesTheSameFilterResult) {
   EXPECT_EQ(via_csv.filtered_mean[60], direct.filtered_mean[60]);
   EXPECT_EQ(model->measurement_dimension(3), 0);
   EXPECT_EQ(model->measurement_dimension(2), 1);
+}
+
+TEST(CsvMeasurements, ByteOrderMarkIsSkippedAndInvisibleCharactersAreShownEscaped) {
+  // A spreadsheet's UTF-8 CSV starts with a byte-order mark: the first column is still 'time'.
+  auto path = write("bom.csv", "\xEF\xBB\xBFtime,range\n0,\n1,5\n2,6\n");
+  const auto data = read(path);
+  ASSERT_EQ(data->epochs.size(), 2u);
+  EXPECT_EQ(data->epochs[1].y(0), 6.0);
+  // A column name with an invisible character names it escaped, not as a look-alike.
+  path = write("zero_width.csv", "time,\xE2\x80\x8Brange\n0,\n1,5\n");
+  const std::string e = error_of(path, {{"measurement_columns", names({"range"})}});
+  EXPECT_NE(e.find("zero_width.csv:1:1: no column 'range' (measurement_columns) in the header; the columns "
+                   "are: time, \\u200Brange"), std::string::npos)
+      << e;
+}
+
+TEST(CsvMeasurements, NonRegularFilesAndEndlessLinesAreRefused) {
+  std::string e = error_of("/dev/zero");
+  EXPECT_EQ(e, "/dev/zero: cannot open the CSV file: it is a character device, not a regular file");
+  const auto folder = std::filesystem::temp_directory_path();
+  e = error_of(folder);
+  EXPECT_EQ(e, folder.string() + ": cannot open the CSV file: it is a folder, not a regular file");
+  const auto path = write("endless.csv", "time,range\n" + std::string((1u << 20) + 1, '1'));
+  e = error_of(path);
+  EXPECT_NE(e.find("endless.csv:2:1: the line is longer than 1048576 bytes (docs/limits.md)"), std::string::npos) << e.substr(0, 300);
 }

@@ -49,6 +49,7 @@ estgraph_framework_test(test_framework_units units_test.cpp)
 estgraph_framework_test(test_framework_plugins plugin_loading_test.cpp)
 estgraph_framework_test(test_framework_runner runner_test.cpp)
 estgraph_framework_test(test_framework_cli cli_test.cpp)
+estgraph_framework_test(test_framework_input_limits input_limits_test.cpp)
 # The CLI test also runs configs/examples/linear_gaussian.yaml on the shipped plugins.
 foreach(plugin model_linear_gaussian source_model_simulation filter_kalman smoother_rts sink_estimates_csv
         sink_summary_metrics)

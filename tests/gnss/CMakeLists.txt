@@ -2,6 +2,7 @@
 add_executable(gnss_tests
   test_gps_time.cpp
   test_rinex_readers.cpp
+  test_reader_input_files.cpp
   test_broadcast_orbit.cpp
   test_spp_rtklib.cpp
   test_pseudorange_simulator.cpp

@@ -92,6 +92,30 @@ TEST(ScenarioFile, ReadsTakeoff510) {
   if (!s.gnss.IsNull()) EXPECT_TRUE(s.gnss.IsMap());  // kept for the GNSS simulator
 }
 
+TEST(ScenarioFile, AliasesDevicesAndDepthAreBounded) {
+  // An alias inside its own anchor (was: endless recursion), even under the kept gnss: section.
+  std::string m = error_of(kMinimal + "gnss: &g { more: *g }\n");
+  EXPECT_NE(m.find("bad.yaml:12:7: YAML error: an alias refers to its own anchor"), std::string::npos) << m;
+  // "Billion laughs" under a key the reader would refuse anyway: stops at the value budget.
+  std::string laughs = "gnss:\n  l0: &l0 [a, a, a, a, a, a, a, a, a, a]\n";
+  for (int level = 1; level <= 9; ++level) {
+    laughs += "  l" + std::to_string(level) + ": &l" + std::to_string(level) + " [";
+    for (int k = 0; k < 10; ++k) laughs += (k ? ", *l" : "*l") + std::to_string(level - 1);
+    laughs += "]\n";
+  }
+  m = error_of(kMinimal + laughs);
+  EXPECT_NE(m.find("YAML error: the document has more than 1000000 values once its aliases are expanded"),
+            std::string::npos) << m;
+  m = error_of(kMinimal + "gnss: " + std::string(100, '[') + std::string(100, ']') + "\n");
+  EXPECT_NE(m.find("YAML error: nesting deeper than 64 levels"), std::string::npos) << m;
+  try {
+    read_scenario("/dev/zero");
+    FAIL() << "no exception";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/zero: cannot open the scenario file: it is a character device, not a regular file");
+  }
+}
+
 TEST(ScenarioFile, ErrorsNameFileLineAndColumn) {
   std::string m = error_of(kMinimal + "bogus: 1\n");
   EXPECT_NE(m.find("bad.yaml:12:1"), std::string::npos) << m;

@@ -12,6 +12,8 @@
 #include <sstream>
 
 #include "estgraph/error.hpp"
+#include "estgraph/input_file.hpp"
+#include "estgraph/printable_text.hpp"
 
 namespace estgraph::plugins {
 
@@ -74,17 +76,20 @@ std::string format(double value) {
 class CsvFile {
  public:
   CsvFile(std::string path, char delimiter) : path_(std::move(path)) {
-    std::ifstream in(path_);
-    if (!in)
-      throw DataError(path_ + ": cannot open the CSV file (" +
-                      (std::filesystem::exists(path_) ? std::string("not readable")
-                                                      : std::string("no such file")) +
-                      ")");
+    std::ifstream in = open_regular_input_file(path_, "the CSV file", kMaxDataFileBytes);
     std::string line;
     int number = 0;
     bool have_header = false;
-    while (std::getline(in, line)) {
+    for (;;) {
+      const LineRead read = read_bounded_line(in, line, kMaxLineBytes);
+      if (read == LineRead::EndOfFile) break;
       ++number;
+      if (read == LineRead::TooLong)
+        throw DataError(where(number, 1) + "the line is longer than " + std::to_string(kMaxLineBytes) +
+                        " bytes (docs/limits.md); is this a CSV text file?");
+      // Spreadsheets often start a UTF-8 CSV with a byte-order mark; it is not part of the first
+      // column name.
+      if (number == 1) strip_utf8_bom(line);
       if (!line.empty() && line.back() == '\r') line.pop_back();
       size_t offset = 0;
       const std::string content = trim(line, offset);
@@ -95,7 +100,7 @@ class CsvFile {
           if (cell.text.empty())
             throw DataError(where(number, cell.column) + "empty column name in the header");
           if (index_.count(cell.text))
-            throw DataError(where(number, cell.column) + "column '" + cell.text +
+            throw DataError(where(number, cell.column) + "column '" + printable_text(cell.text) +
                             "' appears twice in the header");
           index_[cell.text] = static_cast<int>(names_.size());
           names_.push_back(cell.text);
@@ -124,9 +129,9 @@ class CsvFile {
     auto it = index_.find(name);
     if (it != index_.end()) return it->second;
     std::string available;
-    for (const auto& n : names_) available += (available.empty() ? "" : ", ") + n;
-    throw DataError(where(header_line_, 1) + "no column '" + name + "' (" + role +
-                    ") in the header; the columns are: " + available);
+    for (const auto& n : names_) available += (available.empty() ? "" : ", ") + printable_text(n, 80);
+    throw DataError(where(header_line_, 1) + "no column '" + printable_text(name) + "' (" + role +
+                    ") in the header; the columns are: " + printable_text(available, 2000));
   }
 
   /// The number in a cell; `allow_missing` maps empty/NaN cells to NaN, else they are errors.
@@ -135,18 +140,18 @@ class CsvFile {
     if (is_missing(cell.text)) {
       if (allow_missing) return std::nan("");
       throw DataError(where(row.line, cell.column) + "column '" + names_[static_cast<size_t>(index)] +
-                      "' is " + (cell.text.empty() ? std::string("empty") : "'" + cell.text + "'") +
+                      "' is " + (cell.text.empty() ? std::string("empty") : "'" + printable_text(cell.text) + "'") +
                       ", expected a number");
     }
     errno = 0;
     char* end = nullptr;
     const double value = std::strtod(cell.text.c_str(), &end);
     if (end == cell.text.c_str() || *end != '\0')
-      throw DataError(where(row.line, cell.column) + "'" + cell.text + "' in column '" +
-                      names_[static_cast<size_t>(index)] + "' is not a number");
+      throw DataError(where(row.line, cell.column) + "'" + printable_text(cell.text) + "' in column '" +
+                      printable_text(names_[static_cast<size_t>(index)]) + "' is not a number");
     if (!std::isfinite(value) || errno == ERANGE)
-      throw DataError(where(row.line, cell.column) + "'" + cell.text + "' in column '" +
-                      names_[static_cast<size_t>(index)] + "' is not a finite number");
+      throw DataError(where(row.line, cell.column) + "'" + printable_text(cell.text) + "' in column '" +
+                      printable_text(names_[static_cast<size_t>(index)]) + "' is not a finite number");
     return value;
   }
 
@@ -353,10 +358,10 @@ DataSetPtr CsvMeasurementsSource::read() const {
         const Cell& id_cell = row.cells[static_cast<size_t>(id_index)];
         const double id = file.number(row, id_index, false);
         if (id != std::floor(id) || id < 0 || id > 1e9)
-          throw DataError(file.where(row.line, id_cell.column) + "id '" + id_cell.text +
+          throw DataError(file.where(row.line, id_cell.column) + "id '" + printable_text(id_cell.text) +
                           "' is not a non-negative integer");
         if (!seen.insert(static_cast<int>(id)).second)
-          throw DataError(file.where(row.line, id_cell.column) + "id " + id_cell.text +
+          throw DataError(file.where(row.line, id_cell.column) + "id " + printable_text(id_cell.text) +
                           " appears twice in the epoch at time " + format(time));
         if (y.empty()) {
           first_measurement_line = row.line;

@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "estgraph/error.hpp"
+#include "estgraph/input_file.hpp"
 #include "estgraph/navigation/imu_error_model.hpp"
 #include "estgraph/navigation/imu_simulator.hpp"
 #include "estgraph/navigation/ins_data_set.hpp"
@@ -33,6 +34,8 @@ Eigen::Vector3d vector3_parameter(const Parameters& params, const std::string& n
 // 64-bit FNV-1a over a file's bytes, continuing from `hash` (0 and a marker when unreadable:
 // then reading the scenario reports the problem).
 std::uint64_t hash_file(const std::filesystem::path& file, std::uint64_t hash) {
+  // Never read a device or a FIFO (it would not end): the reader refuses it with a message.
+  if (!input_file_problem(file, kMaxDataFileBytes).empty()) return hash ^ 0x9e3779b97f4a7c15ULL;
   std::ifstream in(file, std::ios::binary);
   if (!in) return hash ^ 0x9e3779b97f4a7c15ULL;
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -1,10 +1,15 @@
 #include "scenario_file.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <cmath>
 #include <set>
 #include <sstream>
 
 #include "estgraph/error.hpp"
+#include "estgraph/input_file.hpp"
+#include "estgraph/printable_text.hpp"
+#include "yaml_node_value.hpp"
 
 namespace estgraph::ins_gnss_simulator {
 
@@ -38,7 +43,7 @@ class Reader {
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(entry.first, "unknown key '" + key + "' in " + what + " (allowed: " + list + ")");
+        fail(entry.first, "unknown key '" + printable_text(key) + "' in " + what + " (allowed: " + list + ")");
       }
     }
   }
@@ -53,7 +58,7 @@ class Reader {
     try {
       x = node.as<double>();
     } catch (const YAML::Exception&) {
-      fail(node, what + " must be a number, got '" + node.Scalar() + "'");
+      fail(node, what + " must be a number, got '" + printable_text(node.Scalar()) + "'");
     }
     if (!std::isfinite(x)) fail(node, what + " must be finite");
     return x;
@@ -113,7 +118,7 @@ navigation::TrajectorySegment read_segment(const Reader& r, const YAML::Node& no
   s.where = r.where(node);
   const YAML::Node type = r.require(node, "type", what);
   if (!navigation::parse_segment_type(r.text(type, what + " type"), s.type))
-    r.fail(type, "unknown segment type '" + type.Scalar() + "' (known: " +
+    r.fail(type, "unknown segment type '" + printable_text(type.Scalar()) + "' (known: " +
                      navigation::segment_type_names() + ")");
   s.duration = r.number(r.require(node, "duration", what), what + " duration");
   if (!(s.duration > 0.0)) r.fail(node["duration"], what + ": duration must be > 0 s");
@@ -133,7 +138,7 @@ navigation::TrajectorySegment read_segment(const Reader& r, const YAML::Node& no
     else if (bank == "none")
       s.bank = navigation::BankMode::None;
     else
-      r.fail(node["bank"], what + ": bank must be 'coordinated' or 'none', got '" + bank + "'");
+      r.fail(node["bank"], what + ": bank must be 'coordinated' or 'none', got '" + printable_text(bank) + "'");
   }
   return s;
 }
@@ -150,7 +155,7 @@ void read_imu(const Reader& r, const YAML::Node& node, Scenario& scenario) {
     else if (kind == "increments")
       scenario.imu_kind = navigation::ImuInputKind::Increments;
     else
-      r.fail(node["kind"], "imu.kind must be 'rates' or 'increments', got '" + kind + "'");
+      r.fail(node["kind"], "imu.kind must be 'rates' or 'increments', got '" + printable_text(kind) + "'");
   }
   const YAML::Node errors = node["errors"];
   if (!errors) return;
@@ -183,15 +188,24 @@ void read_imu(const Reader& r, const YAML::Node& node, Scenario& scenario) {
 
 namespace {
 Scenario read_scenario_unchecked(const std::filesystem::path& file) {
+  std::string text;
+  try {
+    text = read_regular_input_file(file, "the scenario file", kMaxConfigFileBytes);
+  } catch (const DataError& e) {
+    throw ConfigError(e.what());
+  }
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(file.string() + ": cannot open the scenario file");
+    root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ConfigError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": YAML syntax error: nesting deeper than " +
+                      std::to_string(e.depth()) + " levels");
   } catch (const YAML::ParserException& e) {
     throw ConfigError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
                       std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
   }
+  check_yaml_document(root, file.string());
   const Reader r(file);
   if (!root.IsMap()) throw ConfigError(file.string() + ": a scenario file must be a YAML map");
   r.check_keys(root, {"scenario", "name", "description", "duration", "epochs", "trajectory", "imu", "gnss"},
@@ -200,7 +214,7 @@ Scenario read_scenario_unchecked(const std::filesystem::path& file) {
   s.file = file;
   const YAML::Node version = r.require(root, "scenario", "a scenario file");
   if (r.number(version, "scenario (format version)") != 1.0)
-    r.fail(version, "unsupported scenario format version '" + version.Scalar() + "' (this reader knows 1)");
+    r.fail(version, "unsupported scenario format version '" + printable_text(version.Scalar()) + "' (this reader knows 1)");
   s.name = root["name"] ? r.text(root["name"], "name") : file.stem().string();
   if (root["description"]) s.description = r.text(root["description"], "description");
   const YAML::Node duration = r.require(root, "duration", "a scenario file");

@@ -239,7 +239,7 @@ int RinexObservationData::type_index(char system, const std::string& type) const
 }
 
 RinexObservationData read_rinex_observation(const std::string& path) {
-  RinexTextFile file(path);
+  RinexTextFile file(path, "the RINEX observation file");
   RinexObservationData data;
   data.path = path;
   read_header(file, data.header);

@@ -5,6 +5,8 @@
 #include <cstdlib>
 
 #include "estgraph/error.hpp"
+#include "estgraph/input_file.hpp"
+#include "estgraph/printable_text.hpp"
 
 namespace estgraph::navigation::detail {
 
@@ -28,16 +30,19 @@ bool is_header_label(const std::string& label) {
   return letters >= 3;
 }
 
-RinexTextFile::RinexTextFile(const std::string& path) : path_(path), stream_(path) {
-  if (!stream_) throw DataError(path + ": cannot open file for reading");
-}
+RinexTextFile::RinexTextFile(const std::string& path, const std::string& what)
+    : path_(path), stream_(open_regular_input_file(path, what, kMaxDataFileBytes)) {}
 
 bool RinexTextFile::next() {
-  if (!std::getline(stream_, line_)) {
+  const LineRead read = read_bounded_line(stream_, line_, kMaxLineBytes);
+  if (read == LineRead::EndOfFile) {
     line_.clear();
     return false;
   }
   ++line_number_;
+  if (read == LineRead::TooLong)
+    throw DataError(where() + ": the line is longer than " + std::to_string(kMaxLineBytes) +
+                    " bytes (docs/limits.md); is this a text file of the expected format?");
   if (!line_.empty() && line_.back() == '\r') line_.pop_back();
   return true;
 }
@@ -52,7 +57,7 @@ void RinexTextFile::require_next(const std::string& expected) {
 std::string RinexTextFile::where() const { return path_ + ":" + std::to_string(line_number_); }
 
 void RinexTextFile::fail(const std::string& expected, const std::string& got) const {
-  throw DataError(where() + ": expected " + expected + " (got '" + got + "')");
+  throw DataError(where() + ": expected " + expected + " (got '" + printable_text(got) + "')");
 }
 
 void RinexTextFile::fail(const std::string& expected) const { fail(expected, line_); }

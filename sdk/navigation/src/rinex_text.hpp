@@ -9,11 +9,12 @@ namespace estgraph::navigation::detail {
 
 class RinexTextFile {
  public:
-  /// Opens the file; throws DataError "<file>: cannot open ..." when it cannot be read.
-  explicit RinexTextFile(const std::string& path);
+  /// Opens the file; throws DataError "<file>: cannot open <what>: ..." when it cannot be read,
+  /// is not a regular file (a device, a FIFO, a folder) or is larger than kMaxDataFileBytes.
+  RinexTextFile(const std::string& path, const std::string& what);
 
   /// Reads the next line (without the line terminator, trailing '\r' removed).
-  /// Returns false at end of file.
+  /// Returns false at end of file; a line longer than kMaxLineBytes is an error.
   bool next();
   /// Like next(), but end of file is an error naming what was expected.
   void require_next(const std::string& expected);

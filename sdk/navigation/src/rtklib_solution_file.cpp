@@ -22,7 +22,7 @@ bool parse_double(const std::string& text, double& value) {
 }  // namespace
 
 RtklibSolution read_rtklib_solution(const std::string& path) {
-  detail::RinexTextFile file(path);
+  detail::RinexTextFile file(path, "the RTKLIB solution file");
   RtklibSolution solution;
   solution.path = path;
   bool layout_known = false;

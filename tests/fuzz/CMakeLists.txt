@@ -1,0 +1,66 @@
+# Fuzz targets of the parsers (one fuzz_<target>.cpp each, defining LLVMFuzzerTestOneInput).
+#
+#  - With -DESTGRAPH_FUZZ=ON (clang; a build folder of its own, see scripts/fuzz.sh) each one is
+#    a libFuzzer executable fuzz_<target>, everything built with address + undefined sanitizers.
+#  - In the normal build each one is linked with replay_main.cpp into fuzz_replay_<target> and
+#    the test fuzz.replay.<target> runs it on the committed seed corpus (corpus/<target>/) and on
+#    every input a fuzzer once failed on (tests/data/fuzz-regressions/<target>/).
+set(FUZZ_TARGETS graph set rinex_observation rinex_navigation rtklib_pos csv_measurements scenario)
+set(FUZZ_REGRESSIONS ${PROJECT_SOURCE_DIR}/tests/data/fuzz-regressions)
+
+# The graph and --set targets validate against the framework tests' toy plugins.
+set(FUZZ_TOY_PLUGINS toy_random_source toy_random_walk_model toy_kalman_filter toy_drift_learner toy_csv_sink)
+if(ESTGRAPH_FUZZ)
+  set(FUZZ_PLUGIN_DIR ${CMAKE_BINARY_DIR}/fuzz-plugins)
+  set(FUZZ_PLUGIN_TARGETS)
+  foreach(plugin IN LISTS FUZZ_TOY_PLUGINS)
+    estgraph_add_plugin(fuzz_${plugin} SOURCES ${PROJECT_SOURCE_DIR}/tests/framework/plugins/${plugin}.cpp NO_INSTALL)
+    # The sanitizer runtime lives in the executable: a plugin cannot be linked --no-undefined.
+    set_property(TARGET fuzz_${plugin} PROPERTY LINK_OPTIONS "")
+    set_target_properties(fuzz_${plugin} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FUZZ_PLUGIN_DIR})
+    list(APPEND FUZZ_PLUGIN_TARGETS fuzz_${plugin})
+  endforeach()
+else()
+  set(FUZZ_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test-plugins/good)
+  set(FUZZ_PLUGIN_TARGETS estgraph_framework_test_plugins)
+endif()
+
+function(estgraph_fuzz_target name)
+  if(ESTGRAPH_FUZZ)
+    set(target fuzz_${name})
+    add_executable(${target} fuzz_${name}.cpp)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  else()
+    set(target fuzz_replay_${name})
+    add_executable(${target} fuzz_${name}.cpp replay_main.cpp)
+    add_test(NAME fuzz.replay.${name}
+      COMMAND ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${FUZZ_REGRESSIONS}/${name})
+    set_tests_properties(fuzz.replay.${name} PROPERTIES LABELS fuzz TIMEOUT 120)
+  endif()
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(name STREQUAL "graph" OR name STREQUAL "set")
+    target_link_libraries(${target} PRIVATE estgraph_framework)
+    target_compile_definitions(${target} PRIVATE ESTGRAPH_FUZZ_PLUGIN_DIR="${FUZZ_PLUGIN_DIR}")
+    add_dependencies(${target} ${FUZZ_PLUGIN_TARGETS})
+  elseif(name STREQUAL "csv_measurements")
+    target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements/csv_measurements_source.cpp)
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements)
+    target_link_libraries(${target} PRIVATE estgraph_sdk)
+  elseif(name STREQUAL "scenario")
+    target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/source/ins_gnss_simulator/scenario_file.cpp)
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/source/ins_gnss_simulator)
+    target_link_libraries(${target} PRIVATE estgraph_navigation yaml-cpp)
+  else()
+    target_link_libraries(${target} PRIVATE estgraph_navigation)
+  endif()
+endfunction()
+
+foreach(name IN LISTS FUZZ_TARGETS)
+  estgraph_fuzz_target(${name})
+endforeach()
+if(ESTGRAPH_FUZZ)
+  add_custom_target(estgraph_fuzz_targets)
+  foreach(name IN LISTS FUZZ_TARGETS)
+    add_dependencies(estgraph_fuzz_targets fuzz_${name})
+  endforeach()
+endif()

@@ -1,0 +1,11 @@
+estgraph: 1
+name: bad_sweep
+nodes:
+  data:  { plugin: source.toy_random }
+  model: { plugin: model.toy_random_walk, params: { q: 1.0 } }
+  kf:    { plugin: filter.toy_kalman }
+  csv:   { plugin: sink.toy_csv }
+edges: ["data -> model -> kf -> csv"]
+experiment:
+  runs: 2
+  sweep: { parameter: model.qq, values: [1, 2] }
