@@ -35,6 +35,7 @@ nice -n 5 cmake --build "$build" -j2 --target estgraph_fuzz_targets
 # Inputs are capped at 64 KiB: the seed corpus holds small excerpts of tests/data.
 run_one() {
   local name=$1 corpus=$build/corpus/$1 findings=$build/findings/$1
+  shift
   mkdir -p "$corpus" "$findings"
   local seeds=("$here/tests/fuzz/corpus/$name")
   [ -d "$here/tests/data/fuzz-regressions/$name" ] && seeds+=("$here/tests/data/fuzz-regressions/$name")

@@ -55,10 +55,11 @@ TEST(InputLimits, LongGraphNameIsAnErrorNotACrash) {
   EXPECT_TRUE(contains(e, "g.yaml:3:7: error: name 'aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa... (50000 bytes in all)': "
                           "50000 characters, at most 128 (it names the results folder)"))
       << e.substr(0, 400);
-  e = graph_errors(kHead + "name: " + std::string(50000, '!') + "\n");
+  e = graph_errors(kHead + "name: " + std::string(50000, '$') + "\n");
   EXPECT_TRUE(contains(e, "expected letters, digits and _ . + -")) << e.substr(0, 400);
   EXPECT_LT(e.size(), 600u) << "the message quotes the whole name";
-  e = graph_errors("estgraph: 1\nnodes: { " + std::string(50000, 'n') + ": source.x, 9" + letters + ": source.y }\n");
+  // A YAML implicit key has at most 1024 characters; an explicit one ("? key") has no bound.
+  e = graph_errors("estgraph: 1\nnodes:\n  ? 9" + letters + "\n  : source.y\n");
   EXPECT_TRUE(contains(e, "node name '9aaaa")) << e.substr(0, 400);
   EXPECT_TRUE(contains(e, "' is not valid: expected letters, digits and '_', not starting with a digit")) << e.substr(0, 400);
   // ".." would name the results folder's parent.
@@ -85,7 +86,7 @@ TEST(InputLimits, NumbersOutOfRange) {
                        "9223372036854775807): '0xFFFFFFFFFFFFFFFFFF'"));
   // A decimal integer beyond 64 bits is a real, as YAML reads it; the grammar is unchanged.
   const Value v = fw::parse_yaml("big: 123456789012345678901234\nneg: -12\nplus: +5\ndot: .5\ne: 1E3\n"
-                                 "oct: 0o17\nhex: 0xff\nword: 1.2.3\ndash: -\nx: 0x\n",
+                                 "oct: 0o17\nhex: 0xff\nword: 1.2.3\nsign: +\nx: 0x\n",
                                  "n.yaml");
   EXPECT_EQ(v.at("big").kind(), Value::Kind::Real);
   EXPECT_DOUBLE_EQ(v.at("big").as_real(), 1.23456789012345678901234e23);
@@ -96,7 +97,7 @@ TEST(InputLimits, NumbersOutOfRange) {
   EXPECT_EQ(v.at("oct").as_integer(), 15);
   EXPECT_EQ(v.at("hex").as_integer(), 255);
   EXPECT_EQ(v.at("word").kind(), Value::Kind::String);
-  EXPECT_EQ(v.at("dash").kind(), Value::Kind::String);
+  EXPECT_EQ(v.at("sign").kind(), Value::Kind::String);
   EXPECT_EQ(v.at("x").kind(), Value::Kind::String);
 }
 
@@ -151,15 +152,15 @@ TEST(InputLimits, NestingDepth) {
   EXPECT_TRUE(contains(e, "limits.yaml:1:65: YAML error: nesting deeper than 64 levels of lists and maps (at '[0][0]")) << e;
   // Deeper still, yaml-cpp's own parser stops (its message was "bad file").
   e = yaml_error(std::string(5000, '[') + std::string(5000, ']'));
-  EXPECT_TRUE(contains(e, "YAML syntax error: nesting deeper than 2000 levels")) << e;
+  EXPECT_TRUE(contains(e, "limits.yaml:1:1: YAML syntax error: nesting deeper than 500 levels")) << e;
 }
 
 TEST(InputLimits, ScalarAndTextLengths) {
   std::string e = yaml_error("k: " + std::string(70000, 'x') + "\n");
   EXPECT_TRUE(contains(e, "limits.yaml:1:4: YAML error: a scalar of 70000 bytes, more than the limit of 65536 bytes (at 'k')"))
       << e.substr(0, 300);
-  e = yaml_error(std::string(70000, 'k') + ": 1\n");
-  EXPECT_TRUE(contains(e, "limits.yaml:1:1: YAML error: a key of 70000 bytes, more than the limit of 65536 bytes")) << e.substr(0, 300);
+  e = yaml_error("? " + std::string(70000, 'k') + "\n: 1\n");
+  EXPECT_TRUE(contains(e, "limits.yaml:1:3: YAML error: a key of 70000 bytes, more than the limit of 65536 bytes")) << e.substr(0, 300);
   e = yaml_error(std::string((16u << 20) + 1, ' '));
   EXPECT_TRUE(contains(e, "limits.yaml: YAML error: the text is 16777217 bytes, more than the limit of 16777216 bytes")) << e;
 }
@@ -167,7 +168,7 @@ TEST(InputLimits, ScalarAndTextLengths) {
 TEST(InputLimits, GraphFileThatIsNotARegularFileOrTooLarge) {
   fw::Diagnostics d;
   fw::read_graph_file("/dev/zero", d);
-  EXPECT_EQ(d.str(), "/dev/zero: error: cannot open the graph file for reading: it is a character device, not a regular file\n");
+  EXPECT_EQ(d.str(), "/dev/zero: error: cannot open the graph file for reading: it is a character device, not a regular file");
   fw::Diagnostics folder;
   fw::read_graph_file(work_dir(), folder);
   EXPECT_TRUE(contains(folder.str(), "cannot open the graph file for reading: it is a folder, not a regular file")) << folder.str();

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -65,12 +66,15 @@ TEST(ReaderInputFiles, FifoIsRefusedWithoutOpeningIt) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   // Should a reader open the FIFO (and block), this writer releases it after a while so that
   // the test fails instead of hanging.
+  std::atomic<bool> returned{false};
   std::thread release([&] {
-    std::this_thread::sleep_for(std::chrono::seconds(3));
+    for (int k = 0; k < 60 && !returned; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (returned) return;
     const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
     if (fd >= 0) ::close(fd);
   });
   const std::string message = error_of([&] { read_rinex_observation(fifo.string()); });
+  returned = true;
   release.join();
   fs::remove(fifo);
   EXPECT_EQ(message, fifo.string() + ": cannot open the RINEX observation file: it is a FIFO (named pipe), not a regular file");
@@ -95,6 +99,43 @@ TEST(ReaderInputFiles, ControlCharactersInMessagesAreEscaped) {
   const std::string message = error_of([&] { read_rtklib_solution(path.string()); });
   EXPECT_EQ(message, path.string() + ":1: expected a '%' column header line naming latitude(deg) or x-ecef(m) before "
                                      "the data (got '\\x01\\x02garbage\\x1B[2J')");
+  fs::remove(path);
+}
+
+}  // namespace
+
+namespace {
+
+std::string regression(const std::string& name) {
+  return std::string(ESTGRAPH_TEST_DATA_DIR) + "/fuzz-regressions/" + name;
+}
+
+TEST(ReaderInputFiles, FuzzedNavigationTransmissionTimeOverflow) {
+  // Found by fuzz_rinex_navigation: 4.1e15 s overflowed the week count (undefined behaviour).
+  const std::string path = regression("rinex_navigation/transmission-time-overflow.nav");
+  const std::string message = error_of([&] { read_rinex_navigation(path); });
+  EXPECT_NE(message.find(path + ":22: expected a transmission time in seconds of the GPS week in the record of G10 at " +
+                         path + ":22 (GPS time out of range: week 2381 + 4.08756e+15 s is more than 10^7 weeks from "
+                                "the GPS epoch)"),
+            std::string::npos)
+      << message;
+}
+
+TEST(ReaderInputFiles, FuzzedRtklibSatelliteCountOverflow) {
+  // Found by fuzz_rtklib_pos: ns = 2550000000 overflowed an int (undefined behaviour).
+  const std::string path = regression("rtklib_pos/quality-overflow.pos");
+  EXPECT_EQ(error_of([&] { read_rtklib_solution(path); }),
+            path + ":5: expected the quality flag Q and ns (numbers 0..999999) (got '1.0000000 2550000000')");
+}
+
+TEST(ReaderInputFiles, RtklibWeekAndQualityOutOfRange) {
+  const fs::path path = folder() / "week.pos";
+  std::ofstream(path) << "% GPST x-ecef(m) y-ecef(m) z-ecef(m) Q ns\n1e300 5 1 2 3 1 8\n";
+  EXPECT_EQ(error_of([&] { read_rtklib_solution(path.string()); }),
+            path.string() + ":2: expected a GPST time 'week seconds-of-week' (week 0..999999, seconds 0..604800) (got '1e300 5')");
+  std::ofstream(path) << "% GPST x-ecef(m) y-ecef(m) z-ecef(m) Q ns\n2000 5 1 2 3 1e300 8\n";
+  EXPECT_EQ(error_of([&] { read_rtklib_solution(path.string()); }),
+            path.string() + ":2: expected the quality flag Q and ns (numbers 0..999999) (got '1e300 8')");
   fs::remove(path);
 }
 

@@ -41,6 +41,14 @@ bool leap_year(int y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
 GpsTime::GpsTime(int week, double seconds_of_week) : week_(week), seconds_(seconds_of_week) {
   if (!std::isfinite(seconds_)) return;
   const double weeks = std::floor(seconds_ / 604800.0);
+  // Beyond this no int holds the week (and no file means it): refuse instead of overflowing.
+  const double total = static_cast<double>(week_) + weeks;
+  if (!(total >= -1e7 && total <= 1e7)) {
+    char text[160];
+    std::snprintf(text, sizeof text, "GPS time out of range: week %d + %g s is more than 10^7 weeks from the GPS epoch",
+                  week, seconds_of_week);
+    throw DataError(text);
+  }
   if (weeks != 0.0) {
     week_ += static_cast<int>(weeks);
     seconds_ -= weeks * 604800.0;

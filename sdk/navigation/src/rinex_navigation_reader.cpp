@@ -127,15 +127,22 @@ void read_gps_record(RinexTextFile& file, RinexNavigationData& data, int prn, co
     throw DataError(e.source + ": expected eccentricity in [0, 1) in the " + record + " (got " +
                     std::to_string(e.eccentricity) + ")");
   }
-  if (e.week <= 0 || !(toe_seconds >= 0.0 && toe_seconds < gps_seconds_per_week_limit())) {
-    throw DataError(e.source + ": expected a GPS week > 0 and toe in [0, 604800) s in the " +
-                    record + " (got week " + std::to_string(e.week) + ", toe " +
-                    std::to_string(toe_seconds) + ")");
+  if (!(orbit[4][2] >= 0.5 && orbit[4][2] < 1e6) ||
+      !(toe_seconds >= 0.0 && toe_seconds < gps_seconds_per_week_limit())) {
+    char got[96];
+    std::snprintf(got, sizeof got, "week %.10g, toe %.10g", orbit[4][2], toe_seconds);
+    throw DataError(e.source + ": expected a GPS week in 1..999999 and toe in [0, 604800) s in the " +
+                    record + " (got " + got + ")");
   }
   e.toe = GpsTime(e.week, toe_seconds);
   // The week field is the week of toe; toc and the transmission time may lie in the
   // neighbouring week (records near a week boundary), so bring them within half a week.
-  e.transmission_time = GpsTime(e.week, transmission_seconds);
+  try {
+    e.transmission_time = GpsTime(e.week, transmission_seconds);
+  } catch (const DataError& error) {
+    throw DataError(e.source + ": expected a transmission time in seconds of the GPS week in the " + record +
+                    " (" + error.what() + ")");
+  }
   const double ttr_offset = e.transmission_time - e.toe;
   if (ttr_offset > 302400.0) e.transmission_time = e.transmission_time - 604800.0;
   if (ttr_offset < -302400.0) e.transmission_time = e.transmission_time + 604800.0;

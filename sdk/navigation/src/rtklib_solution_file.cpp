@@ -59,8 +59,9 @@ RtklibSolution read_rtklib_solution(const std::string& path) {
       }
     } else {
       double week = 0.0, tow = 0.0;
-      if (!parse_double(fields[0], week) || !parse_double(fields[1], tow) || week != std::floor(week)) {
-        file.fail("a GPST time 'week seconds-of-week'", fields[0] + " " + fields[1]);
+      if (!parse_double(fields[0], week) || !parse_double(fields[1], tow) || week != std::floor(week) ||
+          !(week >= 0.0 && week < 1e6) || !(tow >= 0.0 && tow <= 604800.0)) {
+        file.fail("a GPST time 'week seconds-of-week' (week 0..999999, seconds 0..604800)", fields[0] + " " + fields[1]);
       }
       fix.time = GpsTime(static_cast<int>(week), tow);
     }
@@ -78,7 +79,8 @@ RtklibSolution read_rtklib_solution(const std::string& path) {
       fix.r_e = Eigen::Vector3d(values[0], values[1], values[2]);
     }
     double q = 0.0, ns = 0.0;
-    if (!parse_double(fields[5], q) || !parse_double(fields[6], ns)) file.fail("the quality flag Q and ns", fields[5] + " " + fields[6]);
+    if (!parse_double(fields[5], q) || !parse_double(fields[6], ns) || !(q >= 0.0 && q < 1e6) || !(ns >= 0.0 && ns < 1e6))
+      file.fail("the quality flag Q and ns (numbers 0..999999)", fields[5] + " " + fields[6]);
     fix.quality = static_cast<int>(q);
     fix.satellites = static_cast<int>(ns);
     if (fields.size() >= 10) {

@@ -22,7 +22,8 @@ struct CalendarTime {
 class GpsTime {
  public:
   GpsTime() = default;
-  /// Any week/seconds pair; seconds outside [0, 604800) are carried into the week.
+  /// Any week/seconds pair; seconds outside [0, 604800) are carried into the week. Throws
+  /// DataError when the result lies more than 10^7 weeks from the GPS epoch.
   GpsTime(int week, double seconds_of_week);
 
   /// GPST calendar time -> GPS time. Throws DataError if the date is not a valid
