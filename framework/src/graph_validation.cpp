@@ -79,7 +79,7 @@ std::string bounds_text(const ParameterSpec& spec) {
 std::string got(const Value& v) {
   switch (v.kind()) {
     case Value::Kind::Null: return "nothing (null)";
-    case Value::Kind::String: return "the string '" + v.as_string() + "'";
+    case Value::Kind::String: return "the string '" + printable_text(v.as_string()) + "'";
     case Value::Kind::List:
     case Value::Kind::Map: {
       std::string text = v.to_string();
@@ -329,7 +329,7 @@ std::vector<ParameterOverride> parse_overrides(const std::vector<std::string>& a
                             std::to_string(kMaxSetArgumentBytes) + " (write large values in the graph file)");
       continue;
     }
-    const SourceLocation where{"--set " + argument, 0, 0};
+    const SourceLocation where{"--set " + printable_text(argument, 100), 0, 0};
     const std::size_t equals = argument.find('=');
     const std::string key = argument.substr(0, equals);
     const std::size_t dot = key.find('.');
@@ -583,7 +583,7 @@ std::optional<ValidatedGraph> validate_graph(Graph graph, const PluginRegistry& 
 
   // --set arguments must name a node and a parameter of its plugin.
   for (const ParameterOverride& o : overrides) {
-    const SourceLocation where{"--set " + o.argument, 0, 0};
+    const SourceLocation where{"--set " + printable_text(o.argument, 100), 0, 0};
     const GraphNode* node = graph.find_node(o.node);
     if (node == nullptr) {
       diagnostics.error(where, "unknown node '" + o.node + "'" + did_you_mean(o.node, node_names) +

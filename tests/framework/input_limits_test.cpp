@@ -109,7 +109,9 @@ TEST(InputLimits, SetArgumentsWithHugeNumbersOrLengths) {
                           "error: the argument is 30005 bytes, more than the limit of 4096 (write large values in the "
                           "graph file)"))
       << e.substr(0, 600);
-  EXPECT_TRUE(contains(e, "error: the value is not valid YAML: YAML error: number too long (200 characters; at most 128)"))
+  // The location quotes the argument cut to 100 bytes.
+  EXPECT_TRUE(contains(e, "--set kf.r=" + std::string(95, '1') + "... (205 bytes in all): error: the value is not valid "
+                          "YAML: YAML error: number too long (200 characters; at most 128)"))
       << e.substr(0, 600);
   EXPECT_EQ(d.error_count(), 2) << e.substr(0, 600);
 }
