@@ -67,6 +67,8 @@ void print_schema(const estgraph::PluginManifest& manifest, std::ostream& out, c
 void print_refusals(const fw::PluginRegistry& registry) {
   for (const fw::PluginRefusal& refusal : registry.refusals()) std::cerr << "refused: " << refusal.reason << "\n";
   for (const std::string& note : registry.shadowed()) std::cerr << "note: " << note << "\n";
+  if (const std::string insecure = registry.insecure_warning(); !insecure.empty())
+    std::cerr << "warning: " << insecure << "\n";
 }
 
 int command_plugins(const std::vector<std::string>& plugin_paths, bool schemas) {

@@ -301,9 +301,9 @@ Graph read_graph_text(const std::string& text, const std::string& file, const fs
   if (const Value* paths = root.find("plugin_paths")) {
     std::vector<Value> items;
     if (paths->kind() == Value::Kind::String) items.push_back(*paths);
-    else if (expect_kind(*paths, Value::Kind::List, "plugin_paths (a list of folders)", diagnostics)) items = paths->as_list();
+    else if (expect_kind(*paths, Value::Kind::List, "plugin_paths (a list of folders or plugin library files)", diagnostics)) items = paths->as_list();
     for (const Value& item : items) {
-      if (!expect_kind(item, Value::Kind::String, "plugin_paths entry (a folder)", diagnostics)) continue;
+      if (!expect_kind(item, Value::Kind::String, "plugin_paths entry (a folder or a plugin library file)", diagnostics)) continue;
       fs::path p = item.as_string();
       if (p.is_relative()) p = directory / p;
       graph.plugin_paths.push_back(p.lexically_normal());

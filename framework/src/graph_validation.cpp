@@ -358,6 +358,43 @@ struct NodeState {
   bool resolved = false;
 };
 
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  return fs::equivalent(a, b, ec);
+}
+
+/// Whether the graph's own plugin_paths name `library`: the file itself or its folder.
+bool named_by_graph(const PluginLibrary& library, const Graph& graph) {
+  for (const fs::path& entry : graph.plugin_paths)
+    if (same_file(entry, library.path()) || same_file(entry, library.path().parent_path())) return true;
+  return false;
+}
+
+/// A plugin name provided by several libraries is an error unless the graph's plugin_paths
+/// name the one found first: a library in a user's folder must not silently replace the
+/// shipped one of the same name. A refused library that may have provided the name (its
+/// file name says so) is a warning: the user may have meant that one.
+void check_library_choice(const GraphNode& node, const PluginRegistry& registry, const Graph& graph,
+                         Diagnostics& diagnostics) {
+  for (const PluginRefusal& refusal : registry.refusals()) {
+    const auto& in_folder = refusal.folder_contents;
+    if (refusal.guessed_name == node.plugin || std::find(in_folder.begin(), in_folder.end(), node.plugin) != in_folder.end())
+      diagnostics.warning(node.plugin_location, "node '" + node.name + "': plugin '" + node.plugin + "' is taken from " +
+                                                    registry.find(node.plugin)->path().string() +
+                                                    "; another library that may provide it was refused: " + refusal.reason);
+  }
+  const std::vector<PluginLibraryPtr> all = registry.providers(node.plugin);
+  if (all.size() < 2 || named_by_graph(*all.front(), graph)) return;
+  std::string files;
+  for (std::size_t k = 0; k < all.size(); ++k)
+    files += (k == 0 ? "" : k + 1 == all.size() ? " and " : ", ") + all[k]->path().string();
+  diagnostics.error(node.plugin_location,
+                    "node '" + node.name + "': plugin '" + node.plugin + "' is provided by " +
+                        std::to_string(all.size()) + " libraries: " + files +
+                        " (the first would shadow the others); name the one to use in the graph, e.g. "
+                        "'plugin_paths: [" + all.front()->path().string() + "]', or remove the others");
+}
+
 void check_edges(const Graph& graph, std::vector<ResolvedNode>& nodes, const std::vector<NodeState>& state,
                  std::vector<int>& order, Diagnostics& diagnostics) {
   std::vector<std::string> names;
@@ -551,11 +588,14 @@ std::optional<ValidatedGraph> validate_graph(Graph graph, const PluginRegistry& 
 
   for (const fs::path& p : graph.plugin_paths) {
     std::error_code ec;
-    if (!fs::is_directory(p, ec)) {
+    if (!fs::is_directory(p, ec) && !fs::is_regular_file(p, ec)) {
       const std::size_t k = static_cast<std::size_t>(&p - graph.plugin_paths.data());
-      diagnostics.warning(graph.plugin_path_locations[k], "plugin path '" + p.string() + "' is not a folder");
+      diagnostics.warning(graph.plugin_path_locations[k],
+                          "plugin path '" + p.string() + "' is neither a folder nor a plugin library file");
     }
   }
+  const std::string insecure = registry.insecure_warning();
+  if (!insecure.empty()) diagnostics.warning({}, insecure);
 
   // --set arguments must name a node and a parameter of its plugin.
   for (const ParameterOverride& o : overrides) {
@@ -582,6 +622,7 @@ std::optional<ValidatedGraph> validate_graph(Graph graph, const PluginRegistry& 
     }
     r.kind = r.library->manifest().kind;
     state[i].kind = r.kind;
+    check_library_choice(node, registry, graph, diagnostics);
     const std::string context = "node '" + node.name + "' (" + r.library->name() + ")";
     auto values = validate_parameters(context, node.location, r.library->manifest().parameters,
                                       apply_overrides(node, overrides), graph.directory, diagnostics);

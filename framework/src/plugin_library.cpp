@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "estgraph/error.hpp"
+#include "estgraph/framework/plugin_file_security.hpp"
 
 namespace estgraph::framework {
 
@@ -137,6 +138,15 @@ std::shared_ptr<PluginLibrary> PluginLibrary::load(const std::filesystem::path& 
 
 std::shared_ptr<PluginLibrary> PluginLibrary::load_uncached(const std::filesystem::path& path) {
   const std::string guessed = guess_name(path);
+  // (0) who could have written the file, before any of its code runs (static constructors
+  // run at dlopen). `path` is canonical: this is the file and the folder the loader reads.
+  std::vector<std::string> insecure;
+  for (const auto& [checked, what] : {std::pair{path, "plugin file"}, std::pair{path.parent_path(), "plugin folder"}}) {
+    const std::string problem = plugin_path_problem(checked, what);
+    if (problem.empty()) continue;
+    if (!insecure_plugins_allowed()) throw PluginError(prefix_for(path, guessed) + "refused: " + problem);
+    insecure.push_back(problem.substr(0, problem.find(" — ")));
+  }
   boost::dll::shared_library library;
   try {
     library.load(path, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
@@ -149,6 +159,7 @@ std::shared_ptr<PluginLibrary> PluginLibrary::load_uncached(const std::filesyste
                         "' — is ESTGRAPH_PLUGIN(...) missing from the plugin's sources?");
 
   auto result = std::make_shared<PluginLibrary>(Token{}, path, std::move(library));
+  result->insecure_ = std::move(insecure);
   // (2) the C-layout handshake, before any C++ type of the plugin is used.
   using HandshakeFunction = const estgraph_plugin_handshake*();
   const estgraph_plugin_handshake* handshake = result->library_.get_alias<HandshakeFunction>(kHandshakeSymbol)();

@@ -6,6 +6,7 @@
 
 #include "estgraph/error.hpp"
 #include "estgraph/framework/close_names.hpp"
+#include "estgraph/framework/plugin_file_security.hpp"
 
 #ifndef ESTGRAPH_BUILD_PLUGIN_DIR
 #define ESTGRAPH_BUILD_PLUGIN_DIR ""
@@ -92,16 +93,51 @@ PluginRegistry::PluginRegistry(const std::vector<fs::path>& search_path) {
   for (const fs::path& directory : search_path) scan(directory);
 }
 
+namespace {
+bool has_library_extension(const fs::path& p) {
+  return p.extension() == ".so" || p.extension() == ".dylib" || p.extension() == ".dll";
+}
+}  // namespace
+
 void PluginRegistry::scan(const fs::path& directory) {
   search_path_.push_back(directory);
   std::error_code ec;
+  if (fs::is_regular_file(directory, ec)) {
+    // One library named explicitly (e.g. a graph's plugin_paths entry).
+    const fs::path canonical = canonical_or_self(directory);
+    if (!PluginLibrary::is_plugin_file(directory)) {
+      refusals_.push_back({canonical, PluginLibrary::guess_name(canonical),
+                           "plugin path " + directory.string() +
+                               " is a file but not an estgraph plugin library (it exports no estgraph_plugin_handshake)",
+                           {}});
+      return;
+    }
+    try {
+      add(directory);
+    } catch (const PluginError&) {
+      // recorded in refusals_ by add()
+    }
+    return;
+  }
   if (!fs::is_directory(directory, ec)) return;
   std::vector<fs::path> files;
   for (const fs::directory_entry& entry : fs::directory_iterator(directory, ec)) {
     const fs::path& p = entry.path();
-    if (p.extension() == ".so" || p.extension() == ".dylib" || p.extension() == ".dll") files.push_back(p);
+    if (has_library_extension(p)) files.push_back(p);
   }
   std::sort(files.begin(), files.end());
+  // Who may write the folder decides whether any of its files is read at all.
+  const fs::path canonical = canonical_or_self(directory);
+  const std::string problem = plugin_path_problem(canonical, "plugin folder");
+  if (!problem.empty()) {
+    if (!insecure_plugins_allowed()) {
+      PluginRefusal refusal{canonical, "", problem, {}};
+      for (const fs::path& file : files) refusal.folder_contents.push_back(PluginLibrary::guess_name(file));
+      refusals_.push_back(std::move(refusal));
+      return;
+    }
+    insecure_folders_.push_back(problem.substr(0, problem.find(" — ")));
+  }
   for (const fs::path& file : files) {
     if (!PluginLibrary::is_plugin_file(file)) continue;
     try {
@@ -118,18 +154,44 @@ PluginLibraryPtr PluginRegistry::add(const fs::path& file) {
   try {
     library = PluginLibrary::load(canonical);
   } catch (const PluginError& e) {
-    refusals_.push_back({canonical, PluginLibrary::guess_name(canonical), e.what()});
+    refusals_.push_back({canonical, PluginLibrary::guess_name(canonical), e.what(), {}});
     throw;
   }
   loaded_files_.push_back(canonical);
   auto [it, inserted] = by_name_.emplace(library->name(), library);
   if (!inserted) {
-    if (it->second->path() != library->path())
-      shadowed_.push_back(library->name() + " in " + library->path().string() + " is shadowed by " +
-                          it->second->path().string());
+    if (it->second->path() != library->path()) {
+      std::vector<PluginLibraryPtr>& all = providers_[library->name()];
+      if (std::find(all.begin(), all.end(), library) == all.end()) {
+        all.push_back(library);
+        shadowed_.push_back(library->name() + " in " + library->path().string() + " is shadowed by " +
+                            it->second->path().string() +
+                            " (a graph using it must name one of them in its plugin_paths)");
+      }
+    }
     return it->second;
   }
+  providers_[library->name()].push_back(library);
   return library;
+}
+
+std::vector<PluginLibraryPtr> PluginRegistry::providers(const std::string& name) const {
+  auto it = providers_.find(name);
+  return it == providers_.end() ? std::vector<PluginLibraryPtr>{} : it->second;
+}
+
+std::string PluginRegistry::insecure_warning() const {
+  std::vector<std::string> items = insecure_folders_;
+  for (const auto& [name, all] : providers_)
+    for (const PluginLibraryPtr& library : all)
+      items.insert(items.end(), library->insecure().begin(), library->insecure().end());
+  std::sort(items.begin(), items.end());
+  items.erase(std::unique(items.begin(), items.end()), items.end());
+  if (items.empty()) return "";
+  std::string out = std::string(kAllowInsecurePluginsVariable) +
+                    "=1: loading plugins that anyone with write access could have replaced: ";
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? "; " : "") + items[i];
+  return out;
 }
 
 PluginLibraryPtr PluginRegistry::find(const std::string& name) const {
@@ -151,7 +213,9 @@ std::vector<std::string> PluginRegistry::names() const {
 
 std::string PluginRegistry::unknown_plugin_message(const std::string& name) const {
   for (const PluginRefusal& refusal : refusals_)
-    if (refusal.guessed_name == name) return "plugin '" + name + "' was found but refused: " + refusal.reason;
+    if (refusal.guessed_name == name ||
+        std::find(refusal.folder_contents.begin(), refusal.folder_contents.end(), name) != refusal.folder_contents.end())
+      return "plugin '" + name + "' was found but refused: " + refusal.reason;
   std::string message = "unknown plugin '" + name + "'";
   const std::vector<std::string> close = close_names(name, names());
   if (!close.empty()) {

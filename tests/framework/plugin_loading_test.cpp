@@ -2,11 +2,18 @@
 // test plugins built by tests/framework/CMakeLists.txt.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 #include "estgraph/error.hpp"
 #include "estgraph/filter.hpp"
+#include "estgraph/framework/graph.hpp"
+#include "estgraph/framework/graph_validation.hpp"
+#include "estgraph/framework/plugin_file_security.hpp"
 #include "estgraph/framework/plugin_library.hpp"
 #include "estgraph/framework/plugin_registry.hpp"
 #include "estgraph/sink.hpp"
@@ -184,6 +191,168 @@ TEST(PluginLibrary, WrongInterfaceIsAPluginError) {
   for (const auto& spec : library->manifest().parameters.specs()) values[spec.name] = *spec.default_value;
   EXPECT_THROW(library->create_as<estgraph::Filter>(estgraph::Parameters("csv", values)), estgraph::PluginError);
   EXPECT_NE(library->create_as<estgraph::Sink>(estgraph::Parameters("csv", values)), nullptr);
+}
+
+// ---- plugin loading as an attack surface -------------------------------------------------
+
+/// A fresh folder under the test work folder with `mode`, holding a copy of each `plugins`
+/// file of the good folder (mode `file_mode`). Each test uses its own folder names: libraries
+/// are loaded once per process and path.
+fs::path plugin_folder(const std::string& name, fs::perms mode, const std::vector<std::string>& plugins,
+                       fs::perms file_mode = fs::perms(0644)) {
+  const fs::path folder = fs::path(ESTGRAPH_TEST_WORK_DIR) / "security" / name;
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  for (const std::string& file : plugins) {
+    fs::copy_file(kPlugins / "good" / file, folder / file);
+    fs::permissions(folder / file, file_mode);
+  }
+  fs::permissions(folder, mode);  // whatever the umask
+  return fs::canonical(folder);
+}
+
+/// Sets ESTGRAPH_ALLOW_INSECURE_PLUGINS for the scope.
+struct AllowInsecurePlugins {
+  AllowInsecurePlugins() { ::setenv(fw::kAllowInsecurePluginsVariable, "1", 1); }
+  ~AllowInsecurePlugins() { ::unsetenv(fw::kAllowInsecurePluginsVariable); }
+};
+
+TEST(PluginFileSecurity, TheRuleOnStatFields) {
+  // Tests run as root in CI, where every file is root's: the ownership rule is tested here.
+  EXPECT_EQ(fw::plugin_permission_problem(S_IFDIR | 0755, 1000, 1000), "");
+  EXPECT_EQ(fw::plugin_permission_problem(S_IFREG | 0644, 0, 1000), "");  // root's files are trusted
+  EXPECT_EQ(fw::plugin_permission_problem(S_IFREG | 0555, 1000, 1000), "");
+  EXPECT_EQ(fw::plugin_permission_problem(S_IFDIR | 0775, 1000, 1000), "is writable by its group (mode 0775)");
+  EXPECT_EQ(fw::plugin_permission_problem(S_IFREG | 0646, 1000, 1000), "is writable by others (mode 0646)");
+  // The sticky bit does not help: /tmp lets anyone add a library next to yours.
+  EXPECT_EQ(fw::plugin_permission_problem(S_IFDIR | 01777, 0, 1000), "is writable by group and others (mode 1777)");
+  EXPECT_EQ(fw::plugin_permission_problem(S_IFREG | 0644, 1001, 1000),
+            "is owned by uid 1001 (not you, uid 1000, nor root)");
+  EXPECT_EQ(fw::plugin_permission_problem(S_IFREG | 0644, 1000, 0), "is owned by uid 1000 (not you, uid 0, nor root)");
+  EXPECT_EQ(fw::plugin_permission_problem(S_IFREG | 0666, 1001, 1000),
+            "is writable by group and others (mode 0666) and is owned by uid 1001 (not you, uid 1000, nor root)");
+  EXPECT_EQ(fw::plugin_permission_fix(S_IFDIR | 01777, 0, 1000, "/tmp/my plugins"), "chmod go-w '/tmp/my plugins'");
+  EXPECT_EQ(fw::plugin_permission_fix(S_IFREG | 0664, 1001, 1000, "/x/it's.so"),
+            "chmod go-w '/x/it'\\''s.so'; chown 1000 '/x/it'\\''s.so' (or use a copy you own)");
+  // The path's own rule is the process's: a missing path is not this check's business.
+  EXPECT_EQ(fw::plugin_path_problem("/does/not/exist", "plugin folder"), "");
+}
+
+TEST(PluginFileSecurity, AWorldWritableFolderIsRefusedWholeWithTheFix) {
+  for (const auto& [name, mode, octal] : {std::tuple{"loose", fs::perms(0777), "0777"},
+                                         std::tuple{"sticky", fs::perms(01777), "1777"}}) {
+    const fs::path folder = plugin_folder(name, mode, {"sink_toy_csv.so"});
+    fw::PluginRegistry registry({folder});
+    EXPECT_TRUE(registry.names().empty()) << name;
+    ASSERT_EQ(registry.refusals().size(), 1u) << name;
+    const fw::PluginRefusal& refusal = registry.refusals()[0];
+    EXPECT_EQ(refusal.path, folder);
+    EXPECT_EQ(refusal.reason, "plugin folder " + folder.string() + " is writable by group and others (mode " + octal +
+                                  ") — anyone with write access to it can make estgraph run their code; fix: chmod "
+                                  "go-w '" + folder.string() + "' (or set ESTGRAPH_ALLOW_INSECURE_PLUGINS=1 to load "
+                                  "it anyway)");
+    EXPECT_EQ(refusal.folder_contents, std::vector<std::string>{"sink.toy_csv"});
+    // Asked for by name, the plugin is "found but refused", with the reason.
+    EXPECT_EQ(registry.unknown_plugin_message("sink.toy_csv"), "plugin 'sink.toy_csv' was found but refused: " + refusal.reason);
+  }
+}
+
+TEST(PluginFileSecurity, AGroupWritableLibraryIsRefusedBeforeItIsLoaded) {
+  const fs::path folder = plugin_folder("loose_file", fs::perms(0755), {"sink_toy_csv.so"}, fs::perms(0664));
+  const fs::path file = folder / "sink_toy_csv.so";
+  EXPECT_EQ(load_error(file), "plugin " + file.string() + " (sink.toy_csv): refused: plugin file " + file.string() +
+                                  " is writable by its group (mode 0664) — anyone with write access to it can make "
+                                  "estgraph run their code; fix: chmod go-w '" + file.string() +
+                                  "' (or set ESTGRAPH_ALLOW_INSECURE_PLUGINS=1 to load it anyway)");
+  fw::PluginRegistry registry({folder});
+  EXPECT_TRUE(registry.names().empty());
+  ASSERT_EQ(registry.refusals().size(), 1u);
+  EXPECT_EQ(registry.refusals()[0].guessed_name, "sink.toy_csv");
+  EXPECT_EQ(registry.insecure_warning(), "");
+  // chmod go-w is the fix.
+  fs::permissions(file, fs::perms(0644));
+  EXPECT_EQ(fw::PluginRegistry({folder}).names(), std::vector<std::string>{"sink.toy_csv"});
+}
+
+TEST(PluginFileSecurity, TheOverrideVariableLoadsThemWithOneWarning) {
+  const fs::path folder = plugin_folder("allowed", fs::perms(0777), {"sink_toy_csv.so", "filter_toy_kalman.so"},
+                                        fs::perms(0666));
+  AllowInsecurePlugins allow;
+  fw::PluginRegistry registry({folder});
+  EXPECT_EQ(registry.names(), (std::vector<std::string>{"filter.toy_kalman", "sink.toy_csv"}));
+  EXPECT_TRUE(registry.refusals().empty());
+  const std::string warning = registry.insecure_warning();
+  // One line naming the folder and each file, each once.
+  EXPECT_EQ(warning, "ESTGRAPH_ALLOW_INSECURE_PLUGINS=1: loading plugins that anyone with write access could have "
+                     "replaced: plugin file " + (folder / "filter_toy_kalman.so").string() +
+                     " is writable by group and others (mode 0666); plugin file " + (folder / "sink_toy_csv.so").string() +
+                     " is writable by group and others (mode 0666); plugin folder " + folder.string() +
+                     " is writable by group and others (mode 0777)");
+  EXPECT_EQ(warning.find('\n'), std::string::npos);
+  // Any other value than 1 does not override.
+  ::setenv(fw::kAllowInsecurePluginsVariable, "yes", 1);
+  EXPECT_FALSE(fw::insecure_plugins_allowed());
+  const fs::path other = plugin_folder("not_allowed", fs::perms(0777), {"sink_toy_csv.so"});
+  EXPECT_TRUE(fw::PluginRegistry({other}).names().empty());
+}
+
+/// The toy chain graph, with `plugin_paths` if given; validated against `registry`.
+fw::Diagnostics validate_toy_chain(const fw::PluginRegistry& registry, const std::string& plugin_paths = "") {
+  std::ifstream in(fs::path(ESTGRAPH_FRAMEWORK_GRAPHS) / "toy_chain.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!plugin_paths.empty()) text = "plugin_paths: " + plugin_paths + "\n" + text;
+  fw::Diagnostics diagnostics;
+  fw::Graph graph = fw::read_graph_text(text, "shadow.yaml", ESTGRAPH_FRAMEWORK_GRAPHS, diagnostics);
+  fw::validate_graph(std::move(graph), registry, {}, diagnostics);
+  return diagnostics;
+}
+
+TEST(PluginShadowing, TwoLibrariesOfOneNameAreAnErrorNamingBoth) {
+  const fs::path mine = plugin_folder("shadowing", fs::perms(0755), {"filter_toy_kalman.so"});
+  const fs::path good = fs::canonical(kPlugins / "good");
+  fw::PluginRegistry registry({mine, good});  // e.g. a user's ESTGRAPH_PLUGIN_PATH before the shipped folder
+  ASSERT_EQ(registry.providers("filter.toy_kalman").size(), 2u);
+  EXPECT_EQ(registry.providers("sink.toy_csv").size(), 1u);
+  const fw::Diagnostics diagnostics = validate_toy_chain(registry);
+  EXPECT_EQ(diagnostics.error_count(), 1) << diagnostics.str();
+  EXPECT_EQ(diagnostics.all()[0].str(),
+            "shadow.yaml:8:20: error: node 'kf': plugin 'filter.toy_kalman' is provided by 2 libraries: " +
+                (mine / "filter_toy_kalman.so").string() + " and " + (good / "filter_toy_kalman.so").string() +
+                " (the first would shadow the others); name the one to use in the graph, e.g. 'plugin_paths: [" +
+                (mine / "filter_toy_kalman.so").string() + "]', or remove the others");
+}
+
+TEST(PluginShadowing, TheGraphNamingTheLibraryOrItsFolderChoosesIt) {
+  const fs::path mine = plugin_folder("chosen", fs::perms(0755), {"filter_toy_kalman.so"});
+  const fs::path good = fs::canonical(kPlugins / "good");
+  for (const fs::path& named : {mine / "filter_toy_kalman.so", mine}) {
+    // The graph's plugin_paths come first in the search path (plugin_search_path).
+    fw::PluginRegistry registry({named, good});
+    const fw::Diagnostics diagnostics = validate_toy_chain(registry, "[" + named.string() + "]");
+    EXPECT_FALSE(diagnostics.has_errors()) << named << "\n" << diagnostics.str();
+    EXPECT_EQ(registry.find("filter.toy_kalman")->path(), mine / "filter_toy_kalman.so");
+  }
+  // A plugin_paths file that is not a plugin is refused with its path.
+  const fs::path text = mine / "notes.so";
+  std::ofstream(text) << "not a library";
+  fw::PluginRegistry registry({text});
+  ASSERT_EQ(registry.refusals().size(), 1u);
+  EXPECT_EQ(registry.refusals()[0].reason, "plugin path " + text.string() +
+                                               " is a file but not an estgraph plugin library (it exports no "
+                                               "estgraph_plugin_handshake)");
+}
+
+TEST(PluginShadowing, ARefusedLibraryThatMayProvideAUsedNameIsAWarning) {
+  const fs::path loose = plugin_folder("refused_shadow", fs::perms(0777), {"filter_toy_kalman.so"});
+  fw::PluginRegistry registry({loose, kPlugins / "good"});
+  const fw::Diagnostics diagnostics = validate_toy_chain(registry);
+  EXPECT_FALSE(diagnostics.has_errors()) << diagnostics.str();
+  EXPECT_NE(diagnostics.str().find("shadow.yaml:8:20: warning: node 'kf': plugin 'filter.toy_kalman' is taken from " +
+                                   fs::canonical(kPlugins / "good" / "filter_toy_kalman.so").string() +
+                                   "; another library that may provide it was refused: plugin folder " + loose.string() +
+                                   " is writable by group and others (mode 0777)"),
+            std::string::npos)
+      << diagnostics.str();
 }
 
 TEST(SearchPath, EnvironmentFoldersComeAfterTheGivenOnes) {

@@ -4,7 +4,9 @@
 ///
 /// Loading follows a fixed order so that an incompatible library is refused before any of its
 /// C++ types is touched: (1) the file's symbol table is read without loading it, to skip
-/// shared libraries that are not estgraph plugins; (2) the library is loaded and its C-layout
+/// shared libraries that are not estgraph plugins; then the file and its folder are checked
+/// for loose permissions (plugin_file_security.hpp) before any of its code runs; (2) the
+/// library is loaded and its C-layout
 /// handshake compared with the host's (ABI version, API version, Eigen version, Eigen
 /// alignment, vector ISA, std::string ABI); (3) only then is the manifest read.
 ///
@@ -19,6 +21,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "estgraph/plugin.hpp"
 
@@ -42,6 +45,8 @@ class PluginLibrary : public std::enable_shared_from_this<PluginLibrary> {
 
   /// Loads (once per process; later calls return the same library) and checks a plugin.
   /// Refused libraries are not cached. Throws PluginError with one line:
+  ///   "plugin <path> (<guessed name>): refused: plugin folder /tmp/p is writable by group and
+  ///    others (mode 1777) — ...; fix: chmod go-w '/tmp/p' (...)" (plugin_file_security.hpp),
   ///   "plugin <path> (<guessed name>): SDK ABI version 999, host 1 — rebuild the plugin
   ///    against this SDK"
   /// (and likewise for the Eigen settings), or naming the loader's error.
@@ -56,6 +61,9 @@ class PluginLibrary : public std::enable_shared_from_this<PluginLibrary> {
   const estgraph_plugin_handshake& handshake() const { return handshake_; }
   /// "filter.kalman 1.0.0"
   std::string label() const;
+  /// Why the file and/or its folder would have been refused for their permissions, when
+  /// ESTGRAPH_ALLOW_INSECURE_PLUGINS=1 let it load anyway (empty for a safe library).
+  const std::vector<std::string>& insecure() const { return insecure_; }
 
   /// Creates an object from validated parameters; the object keeps this library loaded.
   /// Throws PluginError if the object's kind differs from the manifest's. Exceptions of the
@@ -87,6 +95,7 @@ class PluginLibrary : public std::enable_shared_from_this<PluginLibrary> {
 
   std::filesystem::path path_;
   boost::dll::shared_library library_;
+  std::vector<std::string> insecure_;
   estgraph_plugin_handshake handshake_{};
   const PluginManifest* manifest_ = nullptr;
   Plugin* (*create_)(const Parameters&) = nullptr;

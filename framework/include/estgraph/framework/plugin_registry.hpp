@@ -6,7 +6,11 @@
 /// as shadowed): the graph's `plugin_paths`, `--plugin-path` folders, the folders of the
 /// environment variable ESTGRAPH_PLUGIN_PATH (colon-separated), then the built-in folders:
 /// `<executable dir>/../lib/estgraph/plugins` (installed layout) and, for executables inside
-/// the build tree, the build tree's plugin folder.
+/// the build tree, the build tree's plugin folder. An entry may also be one library file.
+///
+/// A name provided by two libraries is ambiguous: a graph that uses it is refused (naming both
+/// files) unless its own `plugin_paths` names the library to use (graph_validation.cpp).
+/// Folders and files with loose permissions are refused (plugin_file_security.hpp).
 
 #include <filesystem>
 #include <map>
@@ -17,11 +21,14 @@
 
 namespace estgraph::framework {
 
-/// A library that was found but not accepted (wrong ABI, Eigen settings, load failure...).
+/// A library that was found but not accepted (wrong ABI, Eigen settings, load failure, loose
+/// permissions...), or a whole folder refused for its permissions (its files are not read).
 struct PluginRefusal {
   std::filesystem::path path;
-  std::string guessed_name;  ///< from the file name, see PluginLibrary::guess_name
+  std::string guessed_name;  ///< from the file name, see PluginLibrary::guess_name ("" for a folder)
   std::string reason;        ///< the full one-line message
+  /// A refused folder: the guessed names of the libraries in it (from their file names).
+  std::vector<std::string> folder_contents;
 };
 
 /// The folders of ESTGRAPH_PLUGIN_PATH, in order (empty entries skipped).
@@ -39,13 +46,18 @@ class PluginRegistry {
   /// estgraph plugin in it, in file-name order.
   explicit PluginRegistry(const std::vector<std::filesystem::path>& search_path);
 
-  /// Scans one more folder (lower priority than those already scanned).
+  /// Scans one more folder, or adds one library file (lower priority than those already
+  /// scanned). A folder with loose permissions is refused whole, without reading its files
+  /// (unless ESTGRAPH_ALLOW_INSECURE_PLUGINS=1).
   void scan(const std::filesystem::path& directory);
   /// Adds one library file (throws PluginError if it is refused).
   PluginLibraryPtr add(const std::filesystem::path& file);
 
-  /// nullptr when unknown.
+  /// nullptr when unknown. The first library found for the name (see providers()).
   PluginLibraryPtr find(const std::string& name) const;
+  /// Every accepted library that provides `name`, in search order (the first is find()'s);
+  /// more than one means the name is ambiguous.
+  std::vector<PluginLibraryPtr> providers(const std::string& name) const;
   /// The library or PluginError with unknown_plugin_message().
   PluginLibraryPtr require(const std::string& name) const;
   /// "unknown plugin 'filter.kalmen'; close names: filter.kalman; ..." or the refusal reason
@@ -58,6 +70,9 @@ class PluginRegistry {
   const std::vector<PluginRefusal>& refusals() const { return refusals_; }
   /// "filter.x in /b/filter_x.so is shadowed by /a/filter_x.so".
   const std::vector<std::string>& shadowed() const { return shadowed_; }
+  /// One line for the host to print once when ESTGRAPH_ALLOW_INSECURE_PLUGINS=1 let
+  /// libraries or folders with loose permissions load, naming each; "" when none did.
+  std::string insecure_warning() const;
   const std::vector<std::filesystem::path>& search_path() const { return search_path_; }
 
  private:
@@ -66,6 +81,8 @@ class PluginRegistry {
   std::vector<std::filesystem::path> loaded_files_;  // canonical
   std::vector<PluginRefusal> refusals_;
   std::vector<std::string> shadowed_;
+  std::map<std::string, std::vector<PluginLibraryPtr>> providers_;
+  std::vector<std::string> insecure_folders_;  // problems of the folders loaded from anyway
 };
 
 }  // namespace estgraph::framework

@@ -1,0 +1,49 @@
+#pragma once
+/// \file plugin_file_security.hpp
+/// Whether a plugin library, or a folder plugins are loaded from, is safe to load code from.
+///
+/// Loading a plugin runs its code inside estgraph, so — as ssh refuses a loose
+/// authorized_keys and sudo a loose sudoers file — a library file, or a folder on the plugin
+/// search path, is refused when someone else could have put code there:
+///   - it is writable by its group or by others (a world-writable folder is refused even with
+///     the sticky bit: /tmp lets anyone *add* a library next to yours);
+///   - it is owned by a user other than root and the user running estgraph.
+/// The check uses stat() (symbolic links are followed: what counts is the file or folder the
+/// loader would read) and never opens the file.
+///
+/// The environment variable ESTGRAPH_ALLOW_INSECURE_PLUGINS=1 loads such libraries anyway;
+/// the registry then collects one warning for the host to print (PluginRegistry::insecure_warning).
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace estgraph::framework {
+
+/// The override variable's name.
+inline constexpr const char* kAllowInsecurePluginsVariable = "ESTGRAPH_ALLOW_INSECURE_PLUGINS";
+
+/// True when ESTGRAPH_ALLOW_INSECURE_PLUGINS is "1".
+bool insecure_plugins_allowed();
+
+/// The pure rule, on the fields of a `struct stat`: what is wrong with a file or folder of
+/// permission bits `mode` owned by `owner` for a process running as `user`, e.g.
+/// "is writable by group and others (mode 1777)" or "is owned by uid 1001 (not you, uid 0,
+/// nor root)"; both, joined with " and ", when both apply; "" when it is safe.
+std::string plugin_permission_problem(std::uint32_t mode, std::uint32_t owner, std::uint32_t user);
+
+/// The commands that fix what plugin_permission_problem() reported for `path`
+/// ("chmod go-w '/tmp/p'", "chown 0 '/x/a.so'", joined with "; ").
+std::string plugin_permission_fix(std::uint32_t mode, std::uint32_t owner, std::uint32_t user,
+                                  const std::filesystem::path& path);
+
+/// stat()s `path` and applies the rule for the effective user: "" when it is safe (or does
+/// not exist: missing paths are reported elsewhere), else one line naming the path, the
+/// problem and the fix, e.g.
+///   "plugin folder /tmp/p is writable by group and others (mode 1777) — anyone with write
+///    access can make estgraph run their code; fix: chmod go-w '/tmp/p' (or set
+///    ESTGRAPH_ALLOW_INSECURE_PLUGINS=1 to load from it anyway)"
+/// `what` is "plugin folder" or "plugin file".
+std::string plugin_path_problem(const std::filesystem::path& path, const std::string& what);
+
+}  // namespace estgraph::framework
