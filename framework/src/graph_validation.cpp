@@ -9,6 +9,7 @@
 
 #include "estgraph/error.hpp"
 #include "estgraph/framework/close_names.hpp"
+#include "estgraph/framework/input_file_check.hpp"
 #include "estgraph/framework/yaml_value.hpp"
 
 namespace estgraph::framework {
@@ -111,6 +112,28 @@ Value relocate(const Value& v, const SourceLocation& where) {
   return v;
 }
 
+/// A path parameter's value made absolute against the graph's folder.
+Value resolve_path(const Value& v, const fs::path& base_directory) {
+  const fs::path p = v.as_string();
+  if (p.empty() || p.is_absolute()) return v;
+  return Value::string((base_directory / p).lexically_normal().string(), v.location());
+}
+
+/// The host's part of the input-file checks (input_file_check.hpp); `written` is the value as
+/// given, `resolved` the absolute path.
+bool check_input_file(const std::string& where, const Value& written, const Value& resolved,
+                      const fs::path& base_directory, Diagnostics& diagnostics) {
+  const std::string problem = input_file_problem(fs::path(resolved.as_string()));
+  if (problem.empty()) return true;
+  const bool relative = fs::path(written.as_string()).is_relative();
+  std::string message = where + ": input file '" + written.as_string() + "'" +
+                        (relative ? " (" + resolved.as_string() + ")" : std::string()) + " " + problem;
+  if (relative && problem == "does not exist")
+    message += " (relative paths start at the graph file's folder, " + base_directory.string() + ")";
+  diagnostics.error(written.location(), message);
+  return false;
+}
+
 /// Checks every element of a list of numbers; records the first non-number / non-finite one.
 bool check_numbers(const std::string& context, const Value::List& items, const std::string& what,
                    Diagnostics& diagnostics) {
@@ -197,9 +220,14 @@ std::optional<Value> validate_parameter_value(const std::string& context, const 
     }
     case ParameterType::Path: {
       if (v.kind() != Value::Kind::String) return fail("a path (a string)");
-      fs::path p = v.as_string();
-      if (p.empty() || p.is_absolute()) return v;
-      return Value::string((base_directory / p).lexically_normal().string(), v.location());
+      return resolve_path(v, base_directory);
+    }
+    case ParameterType::InputFile: {
+      if (v.kind() != Value::Kind::String) return fail("the path of an input file (a string)");
+      if (v.as_string().empty()) return v;  // none
+      Value resolved = resolve_path(v, base_directory);
+      if (!check_input_file(where, v, resolved, base_directory, diagnostics)) return std::nullopt;
+      return resolved;
     }
     case ParameterType::Vector: {
       if (v.is_number()) {
@@ -293,9 +321,15 @@ std::optional<std::map<std::string, Value>> validate_parameters(const std::strin
       continue;
     }
     Value fallback = spec.default_value ? *spec.default_value : Value();
-    if (spec.type == ParameterType::Path && fallback.kind() == Value::Kind::String && !fallback.as_string().empty() &&
-        fs::path(fallback.as_string()).is_relative())
-      fallback = Value::string((base_directory / fallback.as_string()).lexically_normal().string());
+    if ((spec.type == ParameterType::Path || spec.type == ParameterType::InputFile) &&
+        fallback.kind() == Value::Kind::String && !fallback.as_string().empty()) {
+      const Value written = relocate(fallback, node_location);
+      fallback = resolve_path(written, base_directory);
+      if (spec.type == ParameterType::InputFile &&
+          !check_input_file(context + ", parameter '" + spec.name + "' (default)", written, fallback, base_directory,
+                            diagnostics))
+        continue;
+    }
     out[spec.name] = relocate(fallback, node_location);
   }
   if (diagnostics.error_count() != errors_before) return std::nullopt;
@@ -693,7 +727,12 @@ std::optional<ValidatedGraph> validate_graph(Graph graph, const PluginRegistry& 
         const std::string context = "node '" + r.name + "' (" + r.library->label() + ")" +
                                     (variants.size() > 1 ? " at " + out.sweep->labels[k] : std::string());
         try {
-          r.library->create(*variants[k]);
+          const std::shared_ptr<Plugin> object = r.library->create(*variants[k]);
+          try {
+            object->check_inputs();
+          } catch (const std::exception& e) {
+            diagnostics.error(r.location, context + ": " + e.what());
+          }
         } catch (const ConfigError& e) {
           SourceLocation where;
           std::string rest;

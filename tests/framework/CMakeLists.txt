@@ -49,9 +49,18 @@ estgraph_framework_test(test_framework_units units_test.cpp)
 estgraph_framework_test(test_framework_plugins plugin_loading_test.cpp)
 estgraph_framework_test(test_framework_runner runner_test.cpp)
 estgraph_framework_test(test_framework_cli cli_test.cpp)
-# The CLI test also runs configs/examples/linear_gaussian.yaml on the shipped plugins.
+# Input files named by a graph, on the shipped readers (built-in plugin folder of the build tree).
+estgraph_framework_test(test_framework_input_files input_files_test.cpp)
+target_compile_definitions(test_framework_input_files PRIVATE ESTGRAPH_TEST_DATA_DIR="${ESTGRAPH_TEST_DATA_DIR}")
+foreach(plugin source_csv_measurements source_gnss_rinex source_ins_gnss_simulator)
+  if(TARGET ${plugin})
+    add_dependencies(test_framework_input_files ${plugin})
+  endif()
+endforeach()
+# The CLI test also runs configs/examples/linear_gaussian.yaml on the shipped plugins, and
+# validates graphs naming missing input files (source.csv_measurements).
 foreach(plugin model_linear_gaussian source_model_simulation filter_kalman smoother_rts sink_estimates_csv
-        sink_summary_metrics)
+        sink_summary_metrics source_csv_measurements)
   if(TARGET ${plugin})
     add_dependencies(test_framework_cli ${plugin})
   endif()

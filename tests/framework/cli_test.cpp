@@ -242,6 +242,46 @@ TEST(Cli, KindMismatchIsRefused) {
                  "created is a 'sink'");
 }
 
+TEST(Cli, ValidateRefusesAMissingOrDeviceInputFile) {
+  // `validate` used to say "valid" here; the data file is checked before anything runs.
+  expect_invalid("missing_input.yaml",
+                 "missing_input\\.yaml:5:\\d+: error: node 'data' \\(source\\.csv_measurements\\), parameter 'path': "
+                 "input file 'no_such_data\\.csv' \\(/\\S+/graphs/no_such_data\\.csv\\) does not exist \\(relative "
+                 "paths start at the graph file's folder, /\\S+/graphs\\)");
+  expect_invalid("device_input.yaml",
+                 "device_input\\.yaml:5:\\d+: error: node 'data' \\(source\\.csv_measurements\\), parameter 'path': "
+                 "input file '/dev/zero' is a character device, not a regular file");
+}
+
+TEST(Cli, LoosePluginFolderIsRefusedAndTheOverrideWarnsOnce) {
+  const fs::path loose = kWork / "loose-plugins";
+  fs::remove_all(loose);
+  fs::create_directories(loose);
+  fs::copy_file(kPlugins / "good" / "filter_toy_kalman.so", loose / "filter_toy_kalman.so");
+  fs::permissions(loose, fs::perms(0777));
+  const std::string folder = fs::canonical(loose).string();
+  const std::string path = "--plugin-path " + quote(folder);
+  const CliResult listed = estgraph("plugins " + path);
+  EXPECT_EQ(listed.exit_code, 0);
+  EXPECT_OUTPUT(listed, "refused: plugin folder " + folder + " is writable by group and others \\(mode 0777\\) — .* fix: "
+                        "chmod go-w '" + folder + "' \\(or set ESTGRAPH_ALLOW_INSECURE_PLUGINS=1");
+  // The graph runs on the good copy, and says that another one was refused.
+  const CliResult valid = estgraph("validate toy_chain.yaml " + path + " " + good());
+  EXPECT_EQ(valid.exit_code, 0) << valid.output;
+  EXPECT_OUTPUT(valid, "warning: node 'kf': plugin 'filter\\.toy_kalman' is taken from /\\S+/good/filter_toy_kalman\\.so; "
+                       "another library that may provide it was refused: plugin folder " + folder);
+  // With the override the loose copy loads, and then shadows the good one: an error naming both.
+  const CliResult allowed = estgraph("validate toy_chain.yaml " + path + " " + good(), "ESTGRAPH_ALLOW_INSECURE_PLUGINS=1");
+  EXPECT_EQ(allowed.exit_code, 2) << allowed.output;
+  EXPECT_OUTPUT(allowed, "toy_chain\\.yaml:8:\\d+: error: node 'kf': plugin 'filter\\.toy_kalman' is provided by 2 "
+                         "libraries: " + folder + "/filter_toy_kalman\\.so and /\\S+/good/filter_toy_kalman\\.so");
+  const std::string warning = "ESTGRAPH_ALLOW_INSECURE_PLUGINS=1: loading plugins";
+  const std::size_t first = allowed.output.find(warning);
+  ASSERT_NE(first, std::string::npos) << allowed.output;
+  EXPECT_EQ(allowed.output.find(warning, first + 1), std::string::npos) << "printed more than once:\n" << allowed.output;
+  fs::remove_all(loose);
+}
+
 TEST(Cli, SetArgumentsAreValidatedLikeTheFile) {
   const CliResult r = estgraph("validate toy_chain.yaml " + good() +
                                " --set model.q=abc --set modle.q=1 --set kf.alpah=1 --set bad");

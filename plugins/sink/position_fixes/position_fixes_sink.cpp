@@ -31,7 +31,7 @@ PluginManifest PositionFixesSink::manifest() {
   m.version = "1.0.0";
   m.description =
       "Position fixes (series gnss.spp) as CSV and RTKLIB .pos files; RMS north/east/up against a reference .pos file";
-  m.parameters.path("reference", "", "RTKLIB .pos reference solution (e.g. RTK); empty: no comparison")
+  m.parameters.input_file("reference", "", "RTKLIB .pos reference solution (e.g. RTK); empty: no comparison")
       .vector("reference_quality", Eigen::VectorXd::Constant(1, 1.0), "",
               "Reference epochs used for the metrics: RTKLIB quality flags Q (1 = fix, 2 = float, 5 = single)")
       .real("time_tolerance", 0.05, "s", "Largest time difference between a fix and its reference epoch", 0.0, 10.0)

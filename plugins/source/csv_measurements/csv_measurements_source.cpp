@@ -73,7 +73,8 @@ std::string format(double value) {
 
 class CsvFile {
  public:
-  CsvFile(std::string path, char delimiter) : path_(std::move(path)) {
+  /// `header_only`: stop after the header line (Plugin::check_inputs reads no data row).
+  CsvFile(std::string path, char delimiter, bool header_only = false) : path_(std::move(path)) {
     std::ifstream in(path_);
     if (!in)
       throw DataError(path_ + ": cannot open the CSV file (" +
@@ -101,6 +102,7 @@ class CsvFile {
           names_.push_back(cell.text);
         }
         have_header = true;
+        if (header_only) break;
         continue;
       }
       Row row;
@@ -173,7 +175,7 @@ PluginManifest CsvMeasurementsSource::manifest() {
   m.description =
       "Measurements from a CSV file (one row per epoch, or one row per measurement), empty/NaN "
       "cells = not measured, optional truth columns";
-  m.parameters.required("path", ParameterType::Path, "", "The CSV file (with a header line)")
+  m.parameters.required("path", ParameterType::InputFile, "", "The CSV file (with a header line)")
       .choice("layout", "wide", {"wide", "long"},
               "wide: one row per epoch, one column per measurement; long: one row per "
               "measurement (time, id, value, auxiliary columns), rows with equal time form an epoch")
@@ -237,6 +239,18 @@ CsvMeasurementsSource::CsvMeasurementsSource(const Parameters& params) : node_(p
                 "cannot be combined with truth_columns: the truth at t_0 comes from the first "
                 "row, which is then epoch 0 (remove initial_time)");
   time_scale_ = params.string("time_scale");
+}
+
+void CsvMeasurementsSource::check_inputs() const {
+  const CsvFile file(path_, delimiter_, /*header_only=*/true);
+  file.column(time_column_, "time_column");
+  for (const auto& name : truth_columns_) file.column(name, "truth_columns");
+  for (const auto& name : measurement_columns_) file.column(name, "measurement_columns");
+  if (layout_ == "long") {
+    file.column(id_column_, "id_column");
+    file.column(value_column_, "value_column");
+    for (const auto& name : auxiliary_columns_) file.column(name, "auxiliary_columns");
+  }
 }
 
 DataSetPtr CsvMeasurementsSource::generate(const RunContext&) {

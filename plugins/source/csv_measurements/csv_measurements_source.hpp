@@ -36,6 +36,8 @@ class CsvMeasurementsSource final : public Source {
   explicit CsvMeasurementsSource(const Parameters& params);
 
   DataSetPtr generate(const RunContext& context) override;
+  /// Reads the header line only: every column the parameters name must be in it.
+  void check_inputs() const override;
 
   /// Parses a file with the configured layout (the work generate() does once).
   DataSetPtr read() const;

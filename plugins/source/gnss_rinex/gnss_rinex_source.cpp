@@ -23,6 +23,8 @@ GnssRinexSource::GnssRinexSource(const Parameters& params)
   options_ = navigation::rinex_options(params);
 }
 
+void GnssRinexSource::check_inputs() const { navigation::check_rinex_headers(observation_, navigation_, options_); }
+
 DataSetPtr GnssRinexSource::generate(const RunContext& context) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!cached_) {

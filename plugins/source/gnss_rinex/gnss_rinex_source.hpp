@@ -26,6 +26,8 @@ class GnssRinexSource final : public Source {
   static PluginManifest manifest();
   explicit GnssRinexSource(const Parameters& params);
   DataSetPtr generate(const RunContext& context) override;
+  /// Reads the two files' headers only (navigation::check_rinex_headers).
+  void check_inputs() const override;
 
  private:
   std::string observation_, navigation_;

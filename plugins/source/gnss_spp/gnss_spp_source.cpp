@@ -23,6 +23,8 @@ GnssSppSource::GnssSppSource(const Parameters& params)
   geodetic_ = params.string("coordinates") == "geodetic";
 }
 
+void GnssSppSource::check_inputs() const { navigation::check_rinex_headers(observation_, navigation_, options_); }
+
 DataSetPtr GnssSppSource::generate(const RunContext& context) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!cached_) {

@@ -24,6 +24,8 @@ class GnssSppSource final : public Source {
   static PluginManifest manifest();
   explicit GnssSppSource(const Parameters& params);
   DataSetPtr generate(const RunContext& context) override;
+  /// Reads the two files' headers only (navigation::check_rinex_headers).
+  void check_inputs() const override;
 
  private:
   std::string observation_, navigation_;

@@ -120,7 +120,7 @@ PluginManifest InsGnssSimulatorSource::manifest() {
   m.version = "1.0.0";
   m.description = "Trajectory + IMU (+ GNSS) simulator driven by a scenario file (configs/scenarios)";
   ParameterSchema& s = m.parameters;
-  s.required("scenario", ParameterType::Path, "",
+  s.required("scenario", ParameterType::InputFile, "",
              "Scenario YAML file (trajectory segments, IMU rate and errors), e.g. "
              "configs/scenarios/takeoff-510.yaml");
   s.optional("imu_rate_hz", ParameterType::Real, "Hz",

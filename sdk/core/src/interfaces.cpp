@@ -23,6 +23,7 @@ const char* plugin_kind_name(PluginKind kind) {
 }
 
 Plugin::~Plugin() = default;
+void Plugin::check_inputs() const {}
 Source::~Source() = default;
 Model::~Model() = default;
 Filter::~Filter() = default;

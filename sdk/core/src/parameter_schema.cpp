@@ -16,6 +16,7 @@ const char* parameter_type_name(ParameterType type) {
     case ParameterType::Matrix: return "matrix";
     case ParameterType::StringList: return "string list";
     case ParameterType::Tree: return "tree";
+    case ParameterType::InputFile: return "input file";
   }
   return "?";
 }
@@ -73,6 +74,11 @@ ParameterSchema& ParameterSchema::choice(const std::string& name, const std::str
 ParameterSchema& ParameterSchema::path(const std::string& name, const std::string& fallback,
                                        const std::string& doc) {
   return add(make(name, ParameterType::Path, Value::string(fallback), "", doc));
+}
+
+ParameterSchema& ParameterSchema::input_file(const std::string& name, const std::string& fallback,
+                                             const std::string& doc) {
+  return add(make(name, ParameterType::InputFile, Value::string(fallback), "", doc));
 }
 ParameterSchema& ParameterSchema::vector(const std::string& name, const Eigen::VectorXd& fallback,
                                          const std::string& unit, const std::string& doc) {

@@ -108,8 +108,8 @@ IonosphereChoice ionosphere_choice(const std::string& name) {
 }
 
 void add_rinex_parameters(ParameterSchema& schema) {
-  schema.required("observation", ParameterType::Path, "", "RINEX observation file (2.xx or 3.xx)")
-      .required("navigation", ParameterType::Path, "", "RINEX navigation file with GPS broadcast ephemerides")
+  schema.required("observation", ParameterType::InputFile, "", "RINEX observation file (2.xx or 3.xx)")
+      .required("navigation", ParameterType::InputFile, "", "RINEX navigation file with GPS broadcast ephemerides")
       .real("elevation_mask_deg", 10.0, "deg",
             "Satellites below this elevation (at the SPP position) are dropped", 0.0, 90.0)
       .choice("ionosphere", "auto", {"auto", "klobuchar", "off"},
@@ -128,6 +128,16 @@ GnssDataSetOptions rinex_options(const Parameters& params) {
                           ? SinglePointPositioningOptions::Weighting::Uniform
                           : SinglePointPositioningOptions::Weighting::Rtklib;
   return options;
+}
+
+void check_rinex_headers(const std::string& observation_path, const std::string& navigation_path,
+                         const GnssDataSetOptions& options) {
+  const RinexNavigationData navigation = read_rinex_navigation_header(navigation_path);
+  const RinexObservationData observation = read_rinex_observation_header(observation_path);
+  gps_l1_observations(observation);  // throws when the header has no GPS L1 C/A pseudorange type
+  if (options.ionosphere == IonosphereChoice::Klobuchar && !navigation.klobuchar)
+    throw ConfigError("ionosphere 'klobuchar': the navigation file " + navigation_path +
+                      " has no Klobuchar parameters (ION ALPHA/BETA or IONOSPHERIC CORR GPSA/GPSB); use 'off' or 'auto'");
 }
 
 SinglePointPositioningOptions spp_options(const GnssRinexInput& input, const GnssDataSetOptions& options,

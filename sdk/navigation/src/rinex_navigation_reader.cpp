@@ -153,6 +153,14 @@ GpsTime epoch_time(RinexTextFile& file, int year, int month, int day, int hour, 
 
 }  // namespace
 
+RinexNavigationData read_rinex_navigation_header(const std::string& path) {
+  RinexTextFile file(path);
+  RinexNavigationData data;
+  data.path = path;
+  read_header(file, data);
+  return data;
+}
+
 RinexNavigationData read_rinex_navigation(const std::string& path) {
   RinexTextFile file(path);
   RinexNavigationData data;

@@ -259,6 +259,14 @@ RinexObservationData read_rinex_observation(const std::string& path) {
   return data;
 }
 
+RinexObservationData read_rinex_observation_header(const std::string& path) {
+  RinexTextFile file(path);
+  RinexObservationData data;
+  data.path = path;
+  read_header(file, data.header);
+  return data;
+}
+
 std::vector<GpsL1Epoch> gps_l1_observations(const RinexObservationData& data) {
   const bool v3 = data.header.version >= 3.0;
   const int code = data.type_index('G', v3 ? "C1C" : "C1");

@@ -6,13 +6,20 @@
 ///   - unknown plugin (close names listed) or a plugin that was refused (ABI, Eigen settings);
 ///   - parameters: missing required, unknown (with "did you mean"), wrong type (incl. matrix
 ///     shape and non-finite numbers), a choice not in the list, a number outside [min, max];
-///     Path parameters are resolved against the graph file's folder;
+///     Path parameters are resolved against the graph file's folder; an input file
+///     (ParameterType::InputFile) must exist, be a regular file and be readable
+///     (input_file_check.hpp);
+///   - a plugin name provided by two libraries, unless the graph's plugin_paths name the one
+///     found first (the file or its folder); a refused library that may have provided a name
+///     the graph uses is a warning, so is ESTGRAPH_ALLOW_INSECURE_PLUGINS=1 having let loose
+///     libraries load (PluginRegistry::insecure_warning);
 ///   - edges between the wrong kinds, dangling edges (unknown node), duplicate edges, cycles,
 ///     a node lacking its required input;
 ///   - sweep parameter and values; `--set node.param=value` overrides (validated the same way,
 ///     their location is the `--set` argument).
 /// Finally every node is instantiated once, so that a plugin's own parameter checks (e.g.
-/// "A must be square") and a kind mismatch are reported at validation time too.
+/// "A must be square") and a kind mismatch are reported at validation time too, and its
+/// Plugin::check_inputs() reads the headers of its input files.
 
 #include <filesystem>
 #include <map>

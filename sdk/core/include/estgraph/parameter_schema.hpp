@@ -23,6 +23,11 @@ enum class ParameterType {
   Matrix,      ///< list of rows of reals
   StringList,  ///< list of strings
   Tree,        ///< any structured value (list/map); the plugin validates its content
+  /// A file the plugin reads (data, scenario, reference solution). Resolved like Path; before
+  /// anything runs (also by `estgraph validate`) the host checks that it exists, is a regular
+  /// file (not a folder, device or FIFO) and is readable. An empty string means "none" and is
+  /// not checked. The plugin's Plugin::check_inputs() may then check its header.
+  InputFile,
 };
 
 const char* parameter_type_name(ParameterType type);
@@ -63,6 +68,9 @@ class ParameterSchema {
                           std::vector<std::string> choices, const std::string& doc);
   ParameterSchema& path(const std::string& name, const std::string& fallback,
                         const std::string& doc);
+  /// An input file (ParameterType::InputFile); `fallback` "" = none.
+  ParameterSchema& input_file(const std::string& name, const std::string& fallback,
+                              const std::string& doc);
   ParameterSchema& vector(const std::string& name, const Eigen::VectorXd& fallback,
                           const std::string& unit, const std::string& doc);
   ParameterSchema& matrix(const std::string& name, const Eigen::MatrixXd& fallback,

@@ -17,6 +17,13 @@ class Plugin {
  public:
   virtual ~Plugin();
   virtual PluginKind kind() const = 0;
+  /// Checks what can be checked of the plugin's input files without reading their data —
+  /// typically that each header parses and names what the parameters ask for (columns, signal
+  /// types). Called by the host on a freshly created object, by `estgraph validate` and before
+  /// a run; the files already passed the host's checks (ParameterType::InputFile: they exist,
+  /// are regular and readable). Throws DataError/ConfigError naming file:line and what was
+  /// expected. Must be cheap (no data records read). Default: nothing to check.
+  virtual void check_inputs() const;
 };
 
 }  // namespace estgraph

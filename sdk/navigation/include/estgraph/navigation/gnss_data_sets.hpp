@@ -63,6 +63,13 @@ void add_rinex_parameters(ParameterSchema& schema);
 /// The options those parameters describe (validated parameters of add_rinex_parameters()).
 GnssDataSetOptions rinex_options(const Parameters& params);
 
+/// What can be checked of the two files without reading their records (the sources'
+/// Plugin::check_inputs): both headers parse, the observation file has a GPS L1 C/A
+/// pseudorange type, and `ionosphere: klobuchar` finds Klobuchar parameters in the
+/// navigation header. Throws DataError naming file:line (ConfigError for the ionosphere).
+void check_rinex_headers(const std::string& observation_path, const std::string& navigation_path,
+                         const GnssDataSetOptions& options);
+
 /// What the builders want the caller (a plugin) to report.
 struct GnssDataSetReport {
   std::string ionosphere_model;  ///< "klobuchar" or "off"

@@ -25,5 +25,7 @@ struct RinexNavigationData {
 };
 
 RinexNavigationData read_rinex_navigation(const std::string& path);
+/// The header only (`ephemerides` stays empty; no record is read): for checks before a run.
+RinexNavigationData read_rinex_navigation_header(const std::string& path);
 
 }  // namespace estgraph::navigation

@@ -54,6 +54,8 @@ struct RinexObservationData {
 };
 
 RinexObservationData read_rinex_observation(const std::string& path);
+/// The header only (`epochs` stays empty; no record is read): for checks before a run.
+RinexObservationData read_rinex_observation_header(const std::string& path);
 
 /// GPS L1 C/A observation of one satellite (RINEX 3 C1C/D1C/S1C, RINEX 2 C1/D1/S1).
 struct GpsL1Observation {
