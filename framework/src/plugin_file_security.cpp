@@ -1,16 +1,22 @@
 #include "estgraph/framework/plugin_file_security.hpp"
 
+#include <grp.h>
+#include <pwd.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
+#include <vector>
 
 namespace estgraph::framework {
 
 namespace {
-bool group_or_other_writable(std::uint32_t mode) { return (mode & (S_IWGRP | S_IWOTH)) != 0; }
+bool group_or_other_writable(std::uint32_t mode, bool private_group) {
+  return (mode & S_IWOTH) != 0 || ((mode & S_IWGRP) != 0 && !private_group);
+}
 bool foreign_owner(std::uint32_t owner, std::uint32_t user) { return owner != 0 && owner != user; }
 
 std::string quoted(const std::filesystem::path& path) {
@@ -26,10 +32,11 @@ bool insecure_plugins_allowed() {
   return value != nullptr && std::strcmp(value, "1") == 0;
 }
 
-std::string plugin_permission_problem(std::uint32_t mode, std::uint32_t owner, std::uint32_t user) {
+std::string plugin_permission_problem(std::uint32_t mode, std::uint32_t owner, std::uint32_t user,
+                                      bool private_group) {
   std::string out;
-  if (group_or_other_writable(mode)) {
-    const bool group = (mode & S_IWGRP) != 0, others = (mode & S_IWOTH) != 0;
+  if (group_or_other_writable(mode, private_group)) {
+    const bool group = (mode & S_IWGRP) != 0 && !private_group, others = (mode & S_IWOTH) != 0;
     char octal[16];
     std::snprintf(octal, sizeof octal, "%04o", static_cast<unsigned>(mode & 07777));
     out = std::string("is writable by ") + (group && others ? "group and others" : group ? "its group" : "others") +
@@ -43,25 +50,54 @@ std::string plugin_permission_problem(std::uint32_t mode, std::uint32_t owner, s
 }
 
 std::string plugin_permission_fix(std::uint32_t mode, std::uint32_t owner, std::uint32_t user,
-                                  const std::filesystem::path& path) {
+                                  const std::filesystem::path& path, bool private_group) {
   std::string out;
-  if (group_or_other_writable(mode)) out = "chmod go-w " + quoted(path);
+  if (group_or_other_writable(mode, private_group)) out = "chmod go-w " + quoted(path);
   if (foreign_owner(owner, user))
     out += (out.empty() ? "" : "; ") + std::string("chown ") + std::to_string(user) + " " + quoted(path) +
            " (or use a copy you own)";
   return out;
 }
 
+bool is_private_group(std::uint32_t group, std::uint32_t owner) {
+  static std::mutex mutex;  // getpwent/getgrgid are not reentrant
+  std::lock_guard<std::mutex> lock(mutex);
+  const struct group* g = ::getgrgid(group);
+  if (g == nullptr) return false;
+  // Copied: the next database call overwrites the static record.
+  std::vector<std::string> members;
+  for (char** m = g->gr_mem; m != nullptr && *m != nullptr; ++m) members.emplace_back(*m);
+  int count = 0;
+  ::setpwent();
+  bool other = false;
+  while (const struct passwd* p = ::getpwent()) {
+    if (p->pw_gid != group) continue;
+    ++count;
+    if (p->pw_uid != owner) other = true;
+  }
+  ::endpwent();
+  if (other) return false;
+  const struct passwd* o = ::getpwuid(owner);
+  if (o == nullptr) return false;
+  for (const std::string& m : members) {
+    if (m != o->pw_name) return false;
+    ++count;
+  }
+  return count > 0;
+}
+
 std::string plugin_path_problem(const std::filesystem::path& path, const std::string& what) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return "";
   const std::uint32_t user = static_cast<std::uint32_t>(::geteuid());
-  const std::string problem = plugin_permission_problem(st.st_mode, st.st_uid, user);
+  // The group databases are consulted only for a group-writable path.
+  const bool private_group = (st.st_mode & S_IWGRP) != 0 && is_private_group(st.st_gid, st.st_uid);
+  const std::string problem = plugin_permission_problem(st.st_mode, st.st_uid, user, private_group);
   if (problem.empty()) return "";
   return what + " " + path.string() + " " + problem +
          " — anyone with write access to it can make estgraph run their code; fix: " +
-         plugin_permission_fix(st.st_mode, st.st_uid, user, path) + " (or set " + kAllowInsecurePluginsVariable +
-         "=1 to load it anyway)";
+         plugin_permission_fix(st.st_mode, st.st_uid, user, path, private_group) + " (or set " +
+         kAllowInsecurePluginsVariable + "=1 to load it anyway)";
 }
 
 }  // namespace estgraph::framework

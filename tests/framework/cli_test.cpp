@@ -263,7 +263,7 @@ TEST(Cli, LoosePluginFolderIsRefusedAndTheOverrideWarnsOnce) {
   const std::string path = "--plugin-path " + quote(folder);
   const CliResult listed = estgraph("plugins " + path);
   EXPECT_EQ(listed.exit_code, 0);
-  EXPECT_OUTPUT(listed, "refused: plugin folder " + folder + " is writable by group and others \\(mode 0777\\) — .* fix: "
+  EXPECT_OUTPUT(listed, "refused: plugin folder " + folder + " is writable by (group and )?others \\(mode 0777\\) — .* fix: "
                         "chmod go-w '" + folder + "' \\(or set ESTGRAPH_ALLOW_INSECURE_PLUGINS=1");
   // The graph runs on the good copy, and says that another one was refused.
   const CliResult valid = estgraph("validate toy_chain.yaml " + path + " " + good());

@@ -2,9 +2,11 @@
 // test plugins built by tests/framework/CMakeLists.txt.
 #include <gtest/gtest.h>
 
+#include <grp.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -195,6 +197,28 @@ TEST(PluginLibrary, WrongInterfaceIsAPluginError) {
 
 // ---- plugin loading as an attack surface -------------------------------------------------
 
+/// Gives `path` a group that has other members than its owner (a group-writable file in the
+/// owner's private group is accepted); false when the user can choose no such group.
+bool give_shared_group(const fs::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return false;
+  if (!fw::is_private_group(st.st_gid, st.st_uid)) return true;
+  std::vector<gid_t> groups(static_cast<std::size_t>(std::max(::getgroups(0, nullptr), 0)));
+  if (!groups.empty()) groups.resize(static_cast<std::size_t>(::getgroups(static_cast<int>(groups.size()), groups.data())));
+  if (::geteuid() == 0) groups.insert(groups.end(), {65534, 100, 1});  // nogroup, users, daemon
+  for (gid_t g : groups)
+    if (!fw::is_private_group(g, st.st_uid) && ::chown(path.c_str(), static_cast<uid_t>(-1), g) == 0) return true;
+  return false;
+}
+
+/// "group and others" for a 0666/0777 path, "others" when its group is the owner's private
+/// group (then group write is accepted, see plugin_file_security.hpp).
+std::string others_of(const fs::path& path) {
+  struct stat st {};
+  ::stat(path.c_str(), &st);
+  return fw::is_private_group(st.st_gid, st.st_uid) ? "others" : "group and others";
+}
+
 /// A fresh folder under the test work folder with `mode`, holding a copy of each `plugins`
 /// file of the good folder (mode `file_mode`). Each test uses its own folder names: libraries
 /// are loaded once per process and path.
@@ -206,8 +230,10 @@ fs::path plugin_folder(const std::string& name, fs::perms mode, const std::vecto
   for (const std::string& file : plugins) {
     fs::copy_file(kPlugins / "good" / file, folder / file);
     fs::permissions(folder / file, file_mode);
+    give_shared_group(folder / file);  // where possible: the messages then name the group too
   }
   fs::permissions(folder, mode);  // whatever the umask
+  give_shared_group(folder);
   return fs::canonical(folder);
 }
 
@@ -223,6 +249,9 @@ TEST(PluginFileSecurity, TheRuleOnStatFields) {
   EXPECT_EQ(fw::plugin_permission_problem(S_IFREG | 0644, 0, 1000), "");  // root's files are trusted
   EXPECT_EQ(fw::plugin_permission_problem(S_IFREG | 0555, 1000, 1000), "");
   EXPECT_EQ(fw::plugin_permission_problem(S_IFDIR | 0775, 1000, 1000), "is writable by its group (mode 0775)");
+  // ... unless the group is the owner's private group (user private groups, umask 002).
+  EXPECT_EQ(fw::plugin_permission_problem(S_IFDIR | 0775, 1000, 1000, /*private_group=*/true), "");
+  EXPECT_EQ(fw::plugin_permission_problem(S_IFDIR | 0777, 1000, 1000, true), "is writable by others (mode 0777)");
   EXPECT_EQ(fw::plugin_permission_problem(S_IFREG | 0646, 1000, 1000), "is writable by others (mode 0646)");
   // The sticky bit does not help: /tmp lets anyone add a library next to yours.
   EXPECT_EQ(fw::plugin_permission_problem(S_IFDIR | 01777, 0, 1000), "is writable by group and others (mode 1777)");
@@ -238,6 +267,13 @@ TEST(PluginFileSecurity, TheRuleOnStatFields) {
   EXPECT_EQ(fw::plugin_path_problem("/does/not/exist", "plugin folder"), "");
 }
 
+TEST(PluginFileSecurity, PrivateGroupsFromTheDatabases) {
+  // root's group 0 has root as its only member on Debian; nogroup is nobody's, not root's.
+  const struct group* nogroup = ::getgrnam("nogroup");
+  if (nogroup != nullptr) EXPECT_FALSE(fw::is_private_group(nogroup->gr_gid, 0));
+  EXPECT_FALSE(fw::is_private_group(4000000000u, 0));  // no such group
+}
+
 TEST(PluginFileSecurity, AWorldWritableFolderIsRefusedWholeWithTheFix) {
   for (const auto& [name, mode, octal] : {std::tuple{"loose", fs::perms(0777), "0777"},
                                          std::tuple{"sticky", fs::perms(01777), "1777"}}) {
@@ -247,7 +283,7 @@ TEST(PluginFileSecurity, AWorldWritableFolderIsRefusedWholeWithTheFix) {
     ASSERT_EQ(registry.refusals().size(), 1u) << name;
     const fw::PluginRefusal& refusal = registry.refusals()[0];
     EXPECT_EQ(refusal.path, folder);
-    EXPECT_EQ(refusal.reason, "plugin folder " + folder.string() + " is writable by group and others (mode " + octal +
+    EXPECT_EQ(refusal.reason, "plugin folder " + folder.string() + " is writable by " + others_of(folder) + " (mode " + octal +
                                   ") — anyone with write access to it can make estgraph run their code; fix: chmod "
                                   "go-w '" + folder.string() + "' (or set ESTGRAPH_ALLOW_INSECURE_PLUGINS=1 to load "
                                   "it anyway)");
@@ -260,6 +296,7 @@ TEST(PluginFileSecurity, AWorldWritableFolderIsRefusedWholeWithTheFix) {
 TEST(PluginFileSecurity, AGroupWritableLibraryIsRefusedBeforeItIsLoaded) {
   const fs::path folder = plugin_folder("loose_file", fs::perms(0755), {"sink_toy_csv.so"}, fs::perms(0664));
   const fs::path file = folder / "sink_toy_csv.so";
+  if (!give_shared_group(file)) GTEST_SKIP() << "every group this user may choose is its private group";
   EXPECT_EQ(load_error(file), "plugin " + file.string() + " (sink.toy_csv): refused: plugin file " + file.string() +
                                   " is writable by its group (mode 0664) — anyone with write access to it can make "
                                   "estgraph run their code; fix: chmod go-w '" + file.string() +
@@ -284,10 +321,11 @@ TEST(PluginFileSecurity, TheOverrideVariableLoadsThemWithOneWarning) {
   const std::string warning = registry.insecure_warning();
   // One line naming the folder and each file, each once.
   EXPECT_EQ(warning, "ESTGRAPH_ALLOW_INSECURE_PLUGINS=1: loading plugins that anyone with write access could have "
-                     "replaced: plugin file " + (folder / "filter_toy_kalman.so").string() +
-                     " is writable by group and others (mode 0666); plugin file " + (folder / "sink_toy_csv.so").string() +
-                     " is writable by group and others (mode 0666); plugin folder " + folder.string() +
-                     " is writable by group and others (mode 0777)");
+                     "replaced: plugin file " + (folder / "filter_toy_kalman.so").string() + " is writable by " +
+                     others_of(folder / "filter_toy_kalman.so") + " (mode 0666); plugin file " +
+                     (folder / "sink_toy_csv.so").string() + " is writable by " + others_of(folder / "sink_toy_csv.so") +
+                     " (mode 0666); plugin folder " + folder.string() + " is writable by " + others_of(folder) +
+                     " (mode 0777)");
   EXPECT_EQ(warning.find('\n'), std::string::npos);
   // Any other value than 1 does not override.
   ::setenv(fw::kAllowInsecurePluginsVariable, "yes", 1);
@@ -350,7 +388,7 @@ TEST(PluginShadowing, ARefusedLibraryThatMayProvideAUsedNameIsAWarning) {
   EXPECT_NE(diagnostics.str().find("shadow.yaml:8:20: warning: node 'kf': plugin 'filter.toy_kalman' is taken from " +
                                    fs::canonical(kPlugins / "good" / "filter_toy_kalman.so").string() +
                                    "; another library that may provide it was refused: plugin folder " + loose.string() +
-                                   " is writable by group and others (mode 0777)"),
+                                   " is writable by " + others_of(loose) + " (mode 0777)"),
             std::string::npos)
       << diagnostics.str();
 }

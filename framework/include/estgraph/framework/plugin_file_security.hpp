@@ -5,8 +5,10 @@
 /// Loading a plugin runs its code inside estgraph, so — as ssh refuses a loose
 /// authorized_keys and sudo a loose sudoers file — a library file, or a folder on the plugin
 /// search path, is refused when someone else could have put code there:
-///   - it is writable by its group or by others (a world-writable folder is refused even with
-///     the sticky bit: /tmp lets anyone *add* a library next to yours);
+///   - it is writable by others (a world-writable folder is refused even with the sticky bit:
+///     /tmp lets anyone *add* a library next to yours), or by its group — unless that group
+///     is the owner's private group, whose only member is the owner (Debian's user private
+///     groups give users umask 002; Debian's ssh accepts the same);
 ///   - it is owned by a user other than root and the user running estgraph.
 /// The check uses stat() (symbolic links are followed: what counts is the file or folder the
 /// loader would read) and never opens the file.
@@ -30,12 +32,19 @@ bool insecure_plugins_allowed();
 /// permission bits `mode` owned by `owner` for a process running as `user`, e.g.
 /// "is writable by group and others (mode 1777)" or "is owned by uid 1001 (not you, uid 0,
 /// nor root)"; both, joined with " and ", when both apply; "" when it is safe.
-std::string plugin_permission_problem(std::uint32_t mode, std::uint32_t owner, std::uint32_t user);
+/// `private_group`: the file's group has the owner as its only member (see the file comment).
+std::string plugin_permission_problem(std::uint32_t mode, std::uint32_t owner, std::uint32_t user,
+                                      bool private_group = false);
 
 /// The commands that fix what plugin_permission_problem() reported for `path`
 /// ("chmod go-w '/tmp/p'", "chown 0 '/x/a.so'", joined with "; ").
 std::string plugin_permission_fix(std::uint32_t mode, std::uint32_t owner, std::uint32_t user,
-                                  const std::filesystem::path& path);
+                                  const std::filesystem::path& path, bool private_group = false);
+
+/// Whether group `group` has exactly one member, the user `owner` (as primary or as the only
+/// supplementary member; a group without members does not count), from the user and group
+/// databases.
+bool is_private_group(std::uint32_t group, std::uint32_t owner);
 
 /// stat()s `path` and applies the rule for the effective user: "" when it is safe (or does
 /// not exist: missing paths are reported elsewhere), else one line naming the path, the
