@@ -183,3 +183,89 @@ TEST(PositionFixesSink, FilesAndMetricsAgainstTheRtkReference) {
               std::string::npos);
   }
 }
+
+namespace {
+class CapturingReporter final : public Reporter {
+ public:
+  void progress(const std::string&, std::int64_t, std::int64_t, const std::string&) override {}
+  void warning(const std::string&, const std::string& message) override { warnings.push_back(message); }
+  void count(const std::string&, const std::string&, double) override {}
+  std::vector<std::string> warnings;
+};
+}  // namespace
+
+// An epoch without a solution says why, in its own row: column "status" (navigation::SppStatus).
+TEST(GnssSppSource, EveryRowWithoutASolutionHasAStatus) {
+  plugins::GnssSppSource spp(parameters(plugins::GnssSppSource::manifest(), walk_files()));
+  CapturingReporter reporter;
+  RunContext c = context();
+  c.reporter = &reporter;
+  const DataSetPtr data = spp.generate(c);
+  const Table& table = data->series.at("gnss.spp");
+  ASSERT_EQ(table.columns, nav::spp_series_columns());
+  EXPECT_EQ(table.columns[2], "status");
+  const Eigen::Index valid = table.column_index("valid"), status = table.column_index("status");
+  // The SPP itself, epoch by epoch, gives the expected codes.
+  const auto input = nav::GnssRinexInput::read(test::walk_obs_path(), test::walk_nav_path());
+  std::optional<nav::KlobucharParameters> klobuchar;
+  const nav::GnssDataSetOptions options;
+  const nav::SinglePointPositioning solver(input.ephemerides, std::nullopt, nav::spp_options(input, options, klobuchar));
+  const std::vector<nav::SinglePointSolution> solutions = nav::solve_all_epochs(input, solver);
+  ASSERT_EQ(static_cast<std::size_t>(table.rows()), solutions.size());
+  int without = 0;
+  for (Eigen::Index row = 0; row < table.rows(); ++row) {
+    const nav::SinglePointSolution& s = solutions[static_cast<std::size_t>(row)];
+    EXPECT_EQ(table.data(row, status), static_cast<double>(static_cast<int>(s.status_code))) << "row " << row;
+    EXPECT_EQ(table.data(row, valid) == 1.0, table.data(row, status) == 0.0) << "row " << row;
+    if (!s.valid) ++without;
+  }
+  EXPECT_EQ(without, 536 - 528);
+  // The run's warning counts them by reason.
+  ASSERT_EQ(reporter.warnings.size(), 2u);  // the navigation file has no Klobuchar parameters; the epochs
+  EXPECT_NE(reporter.warnings[1].find("8 of 536 epochs have no SPP solution: "), std::string::npos) << reporter.warnings[1];
+  EXPECT_NE(reporter.warnings[1].find("(column status of series gnss.spp)"), std::string::npos) << reporter.warnings[1];
+}
+
+TEST(SinglePointPositioning, GeometryRejectionsHaveTheirStatusAndKeepTheirGeometry) {
+  const auto input = nav::GnssRinexInput::read(test::walk_obs_path(), test::walk_nav_path());
+  nav::SinglePointPositioningOptions options;
+  options.max_gdop = 1.0;  // no real geometry passes
+  const nav::SinglePointPositioning solver(input.ephemerides, std::nullopt, options);
+  const nav::SinglePointSolution s = solver.solve(input.epochs[0]);
+  EXPECT_FALSE(s.valid);
+  EXPECT_EQ(s.status_code, nav::SppStatus::GdopTooLarge);
+  EXPECT_EQ(std::string(nav::spp_status_name(s.status_code)), "GDOP above the limit");
+  EXPECT_NE(s.status.find("above the limit 1.000000"), std::string::npos) << s.status;
+  EXPECT_EQ(s.used_satellites, 4);
+  EXPECT_GT(s.dop.geometric, 1.0);
+  // Too few satellites: a mask above every satellite.
+  nav::SinglePointPositioningOptions high;
+  high.elevation_mask = 89.0 * M_PI / 180.0;
+  const nav::SinglePointSolution none = nav::SinglePointPositioning(input.ephemerides, std::nullopt, high).solve(input.epochs[0]);
+  EXPECT_EQ(none.status_code, nav::SppStatus::TooFewSatellites);
+  EXPECT_EQ(static_cast<int>(nav::SppStatus::TooFewSatellites), 1);
+  EXPECT_EQ(static_cast<int>(nav::SppStatus::GdopTooLarge), 4);
+}
+
+TEST(GnssSources, CheckInputsReadsTheHeadersOnly) {
+  plugins::GnssRinexSource rinex(parameters(plugins::GnssRinexSource::manifest(), walk_files()));
+  EXPECT_NO_THROW(rinex.check_inputs());
+  auto given = walk_files();
+  given["ionosphere"] = Value::string("klobuchar");
+  plugins::GnssSppSource spp(parameters(plugins::GnssSppSource::manifest(), given));
+  try {
+    spp.check_inputs();
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("gnss_1730.nav has no Klobuchar parameters"), std::string::npos);
+  }
+  auto swapped = walk_files();
+  swapped["observation"] = Value::string(test::walk_nav_path());
+  plugins::GnssRinexSource wrong(parameters(plugins::GnssRinexSource::manifest(), swapped));
+  try {
+    wrong.check_inputs();
+    FAIL() << "expected a DataError";
+  } catch (const DataError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind(test::walk_nav_path() + ":", 0), 0u) << error.what();
+  }
+}

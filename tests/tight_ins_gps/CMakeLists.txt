@@ -47,6 +47,15 @@ target_include_directories(test_ins_gnss_simulator_cache PRIVATE ${INS_GNSS_SIMU
 target_link_libraries(test_ins_gnss_simulator_cache PRIVATE tight_ins_gps_test_support yaml-cpp GTest::gtest_main)
 gtest_discover_tests(test_ins_gnss_simulator_cache DISCOVERY_TIMEOUT 60)
 
+# A scenario date its navigation file does not cover: error, warning (the plugin's classes
+# compiled in).
+add_executable(test_scenario_ephemeris_coverage test_scenario_ephemeris_coverage.cpp
+  ${INS_GNSS_SIMULATOR_DIR}/ins_gnss_simulator_source.cpp ${INS_GNSS_SIMULATOR_DIR}/scenario_file.cpp)
+target_include_directories(test_scenario_ephemeris_coverage PRIVATE ${INS_GNSS_SIMULATOR_DIR})
+target_link_libraries(test_scenario_ephemeris_coverage PRIVATE tight_ins_gps_test_support yaml-cpp GTest::gtest_main)
+target_compile_definitions(test_scenario_ephemeris_coverage PRIVATE ESTGRAPH_TEST_DATA_DIR="${ESTGRAPH_TEST_DATA_DIR}")
+gtest_discover_tests(test_scenario_ephemeris_coverage)
+
 # (c) UKF + URTS Monte Carlo consistency: 10 runs in the default suite, 50 runs labelled long.
 add_executable(test_tight_ukf_consistency test_tight_ukf_consistency.cpp)
 target_link_libraries(test_tight_ukf_consistency PRIVATE tight_ins_gps_test_support GTest::gtest_main)

@@ -34,7 +34,8 @@ DataSetPtr GnssSppSource::generate(const RunContext& context) {
     for (const auto& w : report_.warnings) context.warning(w);
     if (report_.epochs_with_solution < report_.epochs) {
       context.warning(std::to_string(report_.epochs - report_.epochs_with_solution) + " of " +
-                      std::to_string(report_.epochs) + " epochs have no SPP solution (see series gnss.spp, valid = 0)");
+                      std::to_string(report_.epochs) + " epochs have no SPP solution: " +
+                      report_.epochs_without_solution + " (column status of series gnss.spp)");
     }
   }
   context.count("gnss_epochs", report_.epochs);

@@ -6,9 +6,10 @@
 /// integrated solution must beat, and position fixes for a loosely coupled model.
 /// Each epoch with a solution: y = ECEF position [m] (or latitude/longitude [rad], height [m]
 /// with coordinates: geodetic), ids = {0, 1, 2}, auxiliary = the 3 x 3 covariance; epochs
-/// without a solution have no measurement. Series "gnss.spp": time, validity, ECEF and
-/// geodetic position, clock bias, satellites, DOPs, residual RMS and NEU sigmas per epoch
-/// (what sink.position_fixes writes). See navigation/gnss_data_sets.hpp.
+/// without a solution have no measurement. Series "gnss.spp": time, validity, status (why an
+/// epoch has no solution: navigation::SppStatus), ECEF and geodetic position, clock bias,
+/// satellites, DOPs, residual RMS and NEU sigmas per epoch (what sink.position_fixes writes).
+/// See navigation/gnss_data_sets.hpp.
 
 #include <mutex>
 #include <string>

@@ -192,7 +192,36 @@ InsGnssSimulatorSource::InsGnssSimulatorSource(const Parameters& params) {
     } catch (const Error& e) {
       throw ConfigError(std::string(e.what()) + " (node '" + params.node() + "', parameter 'scenario')");
     }
+    check_ephemeris_coverage(params.node());
   }
+}
+
+void InsGnssSimulatorSource::check_ephemeris_coverage(const std::string& node) {
+  const nav::GnssScenario& section = gnss_->scenario();
+  const long count = std::lround(scenario_.duration * scenario_.epoch_rate_hz);
+  std::vector<nav::GpsTime> times;
+  for (long k = 1; k <= count; ++k) times.push_back(section.simulation.start_time + static_cast<double>(k) / scenario_.epoch_rate_hz);
+  const std::vector<std::size_t> missing = gnss_->epochs_without_ephemeris(times);
+  if (missing.empty()) return;
+  const std::string file = section.navigation_file.string();
+  if (missing.size() == times.size()) {
+    const std::string where = section.start_time_location.line > 0 ? section.start_time_location.str() + ": "
+                                                                   : scenario_.file.string() + ": ";
+    // An error, not a warning: with no pseudorange at all the filter degenerates to the free
+    // INS and every number of the run would be meaningless.
+    throw ConfigError(where + "gnss.start_time: no ephemeris of " + file + " covers the scenario (" +
+                      times.front().str() + " to " + times.back().str() + "); " + gnss_->ephemeris_span() +
+                      ", each usable 2 h either side — not one pseudorange would be simulated. Set gnss.start_time "
+                      "within that span, use the navigation file of the scenario's date, or constellation: nominal "
+                      "(node '" + node + "', parameter 'scenario')");
+  }
+  // A partial gap is a GNSS outage the user did not ask for: run, but say so (generate()).
+  const double first = static_cast<double>(missing.front() + 1) / scenario_.epoch_rate_hz;
+  const double last = static_cast<double>(missing.back() + 1) / scenario_.epoch_rate_hz;
+  std::ostringstream m;
+  m << missing.size() << " of " << times.size() << " GNSS epochs (between t0 + " << first << " s and t0 + " << last
+    << " s) have no pseudorange: no ephemeris of " << file << " covers them (" << gnss_->ephemeris_span() << ")";
+  coverage_warning_ = m.str();
 }
 
 std::size_t InsGnssSimulatorSource::cached_scenarios() { return truth_cache().size(); }
@@ -300,6 +329,13 @@ DataSetPtr InsGnssSimulatorSource::generate(const RunContext& context) {
     // noise-free geometry of these epochs is the shared one.
     Random gnss_random(Random::derive(context.seed, Random::hash("gnss")));
     gnss_->apply(*data, gnss_random, *t.gnss);
+    if (!coverage_warning_.empty()) context.warning(coverage_warning_);
+    bool any = false;
+    for (std::size_t k = 1; k < t.gnss->epochs.size() && !any; ++k) any = !t.gnss->epochs[k].satellites.empty();
+    if (!any)
+      throw DataError(scenario_.file.string() + ": gnss: no satellite is visible at any epoch (elevation mask " +
+                      std::to_string(gnss_->scenario().simulation.pseudorange.elevation_mask * 180.0 / M_PI) +
+                      " deg): the filter would run on no pseudorange; lower gnss.elevation_mask_deg");
   }
   return data;
 }

@@ -6,6 +6,10 @@
 /// scenario file (scenario_file.hpp). The data set layout is that of
 /// estgraph/navigation/ins_data_set.hpp.
 ///
+/// A scenario whose GNSS epochs no ephemeris of its navigation file covers is refused when the
+/// node is created (so `estgraph validate` reports it); epochs partly uncovered give a warning
+/// in every run, and no visible satellite at any epoch is a DataError in generate().
+///
 /// What does not depend on the run — the trajectory, the error-free IMU and its table, the
 /// truth trajectory table, and with a `gnss:` section the noise-free satellite geometry of every
 /// epoch (navigation::GnssEpochGeometry: visibility, light-time solutions, delays) and the
@@ -27,6 +31,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <string>
 
 #include "estgraph/navigation/gnss_epoch_simulation.hpp"
 #include "estgraph/navigation/gnss_scenario.hpp"
@@ -70,7 +75,12 @@ class InsGnssSimulatorSource : public Source {
   static std::size_t truths_built();
 
  private:
+  /// No ephemeris of the navigation file covers the scenario's epochs: ConfigError when none
+  /// is covered, a warning (given to every run) when some are not.
+  void check_ephemeris_coverage(const std::string& node);
+
   Scenario scenario_;
+  std::string coverage_warning_;
   std::uint64_t content_hash_ = 0;  ///< of the scenario file and its navigation file
   std::string canonical_file_;
   /// The scenario's `gnss:` section (initial INS error + pseudoranges), shared; null without one.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 
 #include "estgraph/error.hpp"
 #include "estgraph/navigation/gnss_measurement_columns.hpp"
@@ -58,7 +59,16 @@ Table spp_table(const GnssRinexInput& input, const std::vector<SinglePointSoluti
     auto row = rows.row(static_cast<Eigen::Index>(k));
     row(0) = relative_time(input, s.time);
     row(1) = s.valid ? 1.0 : 0.0;
-    if (!s.valid) continue;
+    row(2) = static_cast<double>(static_cast<int>(s.status_code));
+    if (!s.valid) {
+      // A solution rejected by validation (χ², GDOP) keeps its geometry: the row says why.
+      if (s.used_satellites > 0) {
+        const double geometry[] = {static_cast<double>(s.used_satellites), s.dop.geometric, s.dop.position,
+                                   s.dop.horizontal, s.dop.vertical};
+        for (int j = 0; j < 5; ++j) row(10 + j) = geometry[j];
+      }
+      continue;
+    }
     const LocalLevelFrame frame(s.r_e);
     const Eigen::Matrix3d c = frame.C_enu_e().transpose() * s.covariance.topLeftCorner<3, 3>() * frame.C_enu_e();
     const double values[] = {s.r_e.x(), s.r_e.y(), s.r_e.z(), frame.latitude() * 180.0 / M_PI,
@@ -66,7 +76,7 @@ Table spp_table(const GnssRinexInput& input, const std::vector<SinglePointSoluti
                              static_cast<double>(s.used_satellites), s.dop.geometric, s.dop.position,
                              s.dop.horizontal, s.dop.vertical, s.residual_rms, std::sqrt(c(1, 1)),
                              std::sqrt(c(0, 0)), std::sqrt(c(2, 2))};
-    for (int j = 0; j < 16; ++j) row(2 + j) = values[j];
+    for (int j = 0; j < 16; ++j) row(3 + j) = values[j];
   }
   return Table(spp_series_columns(), rows);
 }
@@ -171,7 +181,7 @@ std::vector<SinglePointSolution> solve_all_epochs(const GnssRinexInput& input, c
 
 const std::vector<std::string>& spp_series_columns() {
   static const std::vector<std::string> names = {
-      "t[s]",       "valid",   "x[m]",    "y[m]",          "z[m]",           "latitude[deg]",
+      "t[s]",       "valid",   "status",  "x[m]",    "y[m]",          "z[m]",           "latitude[deg]",
       "longitude[deg]", "height[m]", "clock_bias[m]", "satellites", "gdop", "pdop",
       "hdop",       "vdop",    "residual_rms[m]", "sigma_north[m]", "sigma_east[m]", "sigma_up[m]"};
   return names;
@@ -194,6 +204,13 @@ SolvedEpochs solve_epochs(const GnssRinexInput& input, const GnssDataSetOptions&
   const SinglePointPositioning spp(input.ephemerides, solved.klobuchar, settings);
   solved.solutions = solve_all_epochs(input, spp);
   report.ionosphere_model = solved.klobuchar ? "klobuchar" : "off";
+  std::map<SppStatus, int> rejected;
+  for (const SinglePointSolution& s : solved.solutions)
+    if (!s.valid) ++rejected[s.status_code];
+  for (const auto& [status, count] : rejected)
+    report.epochs_without_solution += (report.epochs_without_solution.empty() ? "" : ", ") + std::to_string(count) +
+                                      " " + spp_status_name(status) + " (status " +
+                                      std::to_string(static_cast<int>(status)) + ")";
   if (options.ionosphere == IonosphereChoice::Automatic && !solved.klobuchar)
     report.warnings.push_back("the navigation file " + input.navigation_path +
                               " has no Klobuchar parameters: " + without_ionosphere);

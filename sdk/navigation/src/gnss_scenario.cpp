@@ -85,6 +85,7 @@ GnssScenario parse_gnss_scenario(const Value& section, const std::filesystem::pa
               "receiver_clock", "ionosphere", "troposphere", "initial_ins_error"});
   GnssScenario s;
   s.simulation.start_time = parse_start_time(section.at("start_time"));
+  s.start_time_location = section.at("start_time").location();
   const Value& constellation = section.at("constellation");
   s.constellation = constellation.as_string();
   if (s.constellation != "broadcast" && s.constellation != "nominal")
@@ -151,6 +152,33 @@ GnssScenarioSimulator::GnssScenarioSimulator(GnssScenario scenario) : scenario_(
 }
 
 GnssScenarioSimulator::~GnssScenarioSimulator() = default;
+
+std::vector<std::size_t> GnssScenarioSimulator::epochs_without_ephemeris(const std::vector<GpsTime>& times) const {
+  std::vector<std::size_t> out;
+  if (!ephemerides_) return out;
+  const std::vector<int> prns = ephemerides_->prns();
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    bool covered = false;
+    for (int prn : prns)
+      if ((covered = ephemerides_->select(prn, times[k]) != nullptr)) break;
+    if (!covered) out.push_back(k);
+  }
+  return out;
+}
+
+std::string GnssScenarioSimulator::ephemeris_span() const {
+  if (!ephemerides_) return "";
+  std::optional<GpsTime> first, last;
+  std::size_t records = 0;
+  for (int prn : ephemerides_->prns())
+    for (const GpsEphemeris& e : ephemerides_->records(prn)) {
+      ++records;
+      if (!first || e.toe < *first) first = e.toe;
+      if (!last || *last < e.toe) last = e.toe;
+    }
+  if (!first) return "it has no GPS record";
+  return "its " + std::to_string(records) + " GPS records have toe from " + first->str() + " to " + last->str();
+}
 
 void GnssScenarioSimulator::apply(DataSet& data, Random& random) const {
   if (scenario_.initial_ins_error) draw_initial_ins_error(data, *scenario_.initial_ins_error, random);

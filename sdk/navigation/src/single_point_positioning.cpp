@@ -28,6 +28,18 @@ double chi_square_limit(int degrees_of_freedom) {
 
 }  // namespace
 
+const char* spp_status_name(SppStatus status) {
+  switch (status) {
+    case SppStatus::Ok: return "ok";
+    case SppStatus::TooFewSatellites: return "too few satellites";
+    case SppStatus::SingularGeometry: return "singular geometry";
+    case SppStatus::ChiSquareFailed: return "chi-square test failed";
+    case SppStatus::GdopTooLarge: return "GDOP above the limit";
+    case SppStatus::NoConvergence: return "no convergence";
+  }
+  return "?";
+}
+
 DilutionOfPrecision dilution_of_precision(const std::vector<double>& elevations,
                                           const std::vector<double>& azimuths) {
   DilutionOfPrecision dop;
@@ -169,6 +181,7 @@ SinglePointSolution SinglePointPositioning::solve(const GpsL1Epoch& epoch,
     linearize(epoch, x, iteration == 0, solution, work);
     const Eigen::Index m = static_cast<Eigen::Index>(rows.size());
     if (m < 4) {
+      solution.status_code = SppStatus::TooFewSatellites;
       solution.status = "lack of valid satellites (" + std::to_string(m) + " usable, 4 needed)";
       solution.iterations = iteration + 1;
       return solution;
@@ -178,6 +191,7 @@ SinglePointSolution SinglePointPositioning::solve(const GpsL1Epoch& epoch,
     const Eigen::Vector4d rhs = H.topRows(m).transpose() * w.asDiagonal() * v.head(m);
     const Eigen::LDLT<Eigen::Matrix4d> ldlt(normal);
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-12 * ldlt.vectorD().maxCoeff())) {
+      solution.status_code = SppStatus::SingularGeometry;
       solution.status = "singular geometry (normal matrix not positive definite)";
       solution.iterations = iteration + 1;
       return solution;
@@ -200,11 +214,13 @@ SinglePointSolution SinglePointPositioning::solve(const GpsL1Epoch& epoch,
       // Validation (RTKLIB valsol): χ² of the weighted residuals when redundant, then GDOP.
       const double weighted = (v.head(m).array().square() * w.array()).sum();
       if (options_.chi_square_test && m > 4 && weighted > chi_square_limit(static_cast<int>(m) - 4)) {
+        solution.status_code = SppStatus::ChiSquareFailed;
         solution.status = "chi-square test failed (weighted residual sum " + std::to_string(weighted) +
                           " > " + std::to_string(chi_square_limit(static_cast<int>(m) - 4)) + ")";
         return solution;
       }
       if (solution.dop.geometric <= 0.0 || solution.dop.geometric > options_.max_gdop) {
+        solution.status_code = SppStatus::GdopTooLarge;
         solution.status = "GDOP " + std::to_string(solution.dop.geometric) + " above the limit " +
                           std::to_string(options_.max_gdop);
         return solution;
@@ -220,11 +236,13 @@ SinglePointSolution SinglePointPositioning::solve(const GpsL1Epoch& epoch,
       }
       solution.residual_rms = std::sqrt(sum / static_cast<double>(m));
       solution.valid = true;
+      solution.status_code = SppStatus::Ok;
       solution.status = "ok";
       return solution;
     }
   }
   solution.iterations = iteration;
+  solution.status_code = SppStatus::NoConvergence;
   solution.status = "no convergence in " + std::to_string(options_.max_iterations) + " iterations";
   return solution;
 }
@@ -242,6 +260,7 @@ SinglePointSolution SinglePointPositioning::residuals_at(const GpsL1Epoch& epoch
   const int m = linearize(epoch, state, false, solution, work);
   solution.r_e = r_e;
   if (m < 1) {
+    solution.status_code = SppStatus::TooFewSatellites;
     solution.status = "no usable satellite";
     return solution;
   }
@@ -259,6 +278,7 @@ SinglePointSolution SinglePointPositioning::residuals_at(const GpsL1Epoch& epoch
   solution.used_satellites = m;
   solution.residual_rms = std::sqrt(sum / m);
   solution.valid = true;
+  solution.status_code = SppStatus::Ok;
   solution.status = "ok";
   return solution;
 }

@@ -75,6 +75,9 @@ struct GnssDataSetReport {
   std::string ionosphere_model;  ///< "klobuchar" or "off"
   int epochs = 0;
   int epochs_with_solution = 0;        ///< valid SPP solutions
+  /// The others by reason, e.g. "3 too few satellites (status 1), 1 GDOP above the limit
+  /// (status 4)"; "" when every epoch has a solution.
+  std::string epochs_without_solution;
   int observations_without_ephemeris = 0;
   int observations_below_mask = 0;
   std::vector<std::string> warnings;
@@ -102,9 +105,12 @@ DataSet pseudorange_data_set(const GnssRinexInput& input, const GnssDataSetOptio
 /// (`geodetic` false) or latitude [rad], longitude [rad], height [m] (`geodetic` true),
 /// ids = {0, 1, 2}, auxiliary = its 3 x 3 covariance (m², or rad²/rad·m/m² for geodetic);
 /// epochs without a solution have m_t = 0. Series "gnss.spp": one row per epoch with columns
-/// t[s], valid, x[m], y[m], z[m], latitude[deg], longitude[deg], height[m], clock_bias[m],
-/// satellites, gdop, pdop, hdop, vdop, residual_rms[m], sigma_north[m], sigma_east[m], sigma_up[m]
-/// (NaN where there is no solution).
+/// t[s], valid, status, x[m], y[m], z[m], latitude[deg], longitude[deg], height[m],
+/// clock_bias[m], satellites, gdop, pdop, hdop, vdop, residual_rms[m], sigma_north[m],
+/// sigma_east[m], sigma_up[m]. `status` is the SppStatus number (0 ok, 1 too few satellites,
+/// 2 singular geometry, 3 chi-square test failed, 4 GDOP above the limit, 5 no convergence);
+/// without a solution the other columns are NaN, except satellites and the DOPs of a solution
+/// rejected by validation (status 3 and 4), which show why.
 DataSet position_fix_data_set(const GnssRinexInput& input, const GnssDataSetOptions& options, bool geodetic,
                               GnssDataSetReport& report);
 

@@ -32,6 +32,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "estgraph/data_set.hpp"
 #include "estgraph/navigation/gnss_epoch_simulation.hpp"
@@ -45,6 +46,7 @@ namespace estgraph::navigation {
 
 struct GnssScenario {
   GnssEpochSimulationOptions simulation;
+  SourceLocation start_time_location;          ///< of gnss.start_time, for messages
   std::string constellation = "broadcast";     ///< "broadcast" | "nominal"
   std::filesystem::path navigation_file;       ///< absolute (resolved) path, broadcast only
   std::optional<InitialInsErrorSigma> initial_ins_error;
@@ -72,6 +74,14 @@ class GnssScenarioSimulator {
   /// apply() with that geometry (of a data set with the same epochs and truth trajectory): the
   /// same draws and the same data, bit for bit, without the light-time solutions.
   void apply(DataSet& data, Random& random, const GnssEpochGeometry& geometry) const;
+
+  /// Indices of the GPS `times` at which no satellite can be simulated because no broadcast
+  /// record is admissible (healthy, toe within EphemerisSelection::max_age = 2 h): the
+  /// scenario's date is not covered by its navigation file. Empty for the nominal
+  /// constellation. Cheap (record selection only, no orbit): for checks before a run.
+  std::vector<std::size_t> epochs_without_ephemeris(const std::vector<GpsTime>& times) const;
+  /// "its 412 records have toe from <GpsTime::str> to <...>" for messages ("" for nominal).
+  std::string ephemeris_span() const;
 
   const GnssScenario& scenario() const { return scenario_; }
   const SatelliteSource& satellites() const { return *satellites_; }

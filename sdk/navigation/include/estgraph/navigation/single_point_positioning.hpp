@@ -59,10 +59,25 @@ struct SppSatellite {
   double variance = 0.0;      ///< m², weight = 1/variance
 };
 
+/// Why an epoch has no solution, as a stable number: the "status" column of series gnss.spp
+/// (gnss_data_sets.hpp) and of sink.position_fixes' <node>_fixes.csv.
+enum class SppStatus : int {
+  Ok = 0,
+  TooFewSatellites = 1,  ///< fewer than 4 usable satellites (no ephemeris, below the mask, ...)
+  SingularGeometry = 2,  ///< the normal matrix is not positive definite (degenerate geometry)
+  ChiSquareFailed = 3,   ///< the residuals fail the χ² test (RTKLIB valsol)
+  GdopTooLarge = 4,      ///< GDOP above options.max_gdop (RTKLIB valsol)
+  NoConvergence = 5,     ///< no convergence within options.max_iterations
+};
+/// "ok", "too few satellites", "singular geometry", "chi-square test failed", "GDOP above the
+/// limit", "no convergence".
+const char* spp_status_name(SppStatus status);
+
 struct SinglePointSolution {
   GpsTime time;                ///< receiver time tag of the epoch
   bool valid = false;
-  std::string status;          ///< "ok" or why there is no solution
+  SppStatus status_code = SppStatus::NoConvergence;  ///< Ok exactly when valid
+  std::string status;          ///< "ok" or why there is no solution, with the numbers
   Eigen::Vector3d r_e = Eigen::Vector3d::Zero();  ///< m, ECEF
   double clock_bias = 0.0;     ///< m (c·δt_r)
   Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();  ///< of [r_e; clock_bias], m²
