@@ -10,6 +10,7 @@
 
 #include "estgraph/error.hpp"
 #include "estgraph/framework/close_names.hpp"
+#include "estgraph/framework/input_file_check.hpp"
 #include "estgraph/framework/yaml_value.hpp"
 #include "estgraph/printable_text.hpp"
 
@@ -113,6 +114,28 @@ Value relocate(const Value& v, const SourceLocation& where) {
   return v;
 }
 
+/// A path parameter's value made absolute against the graph's folder.
+Value resolve_path(const Value& v, const fs::path& base_directory) {
+  const fs::path p = v.as_string();
+  if (p.empty() || p.is_absolute()) return v;
+  return Value::string((base_directory / p).lexically_normal().string(), v.location());
+}
+
+/// The host's part of the input-file checks (input_file_check.hpp); `written` is the value as
+/// given, `resolved` the absolute path.
+bool check_input_file(const std::string& where, const Value& written, const Value& resolved,
+                      const fs::path& base_directory, Diagnostics& diagnostics) {
+  const std::string problem = input_file_problem(fs::path(resolved.as_string()));
+  if (problem.empty()) return true;
+  const bool relative = fs::path(written.as_string()).is_relative();
+  std::string message = where + ": input file '" + written.as_string() + "'" +
+                        (relative ? " (" + resolved.as_string() + ")" : std::string()) + " " + problem;
+  if (relative && problem == "does not exist")
+    message += " (relative paths start at the graph file's folder, " + base_directory.string() + ")";
+  diagnostics.error(written.location(), message);
+  return false;
+}
+
 /// Checks every element of a list of numbers; records the first non-number / non-finite one.
 bool check_numbers(const std::string& context, const Value::List& items, const std::string& what,
                    Diagnostics& diagnostics) {
@@ -212,9 +235,14 @@ std::optional<Value> validate_parameter_value(const std::string& context, const 
     }
     case ParameterType::Path: {
       if (v.kind() != Value::Kind::String) return fail("a path (a string)");
-      fs::path p = v.as_string();
-      if (p.empty() || p.is_absolute()) return v;
-      return Value::string((base_directory / p).lexically_normal().string(), v.location());
+      return resolve_path(v, base_directory);
+    }
+    case ParameterType::InputFile: {
+      if (v.kind() != Value::Kind::String) return fail("the path of an input file (a string)");
+      if (v.as_string().empty()) return v;  // none
+      Value resolved = resolve_path(v, base_directory);
+      if (!check_input_file(where, v, resolved, base_directory, diagnostics)) return std::nullopt;
+      return resolved;
     }
     case ParameterType::Vector: {
       if (v.is_number()) {
@@ -308,9 +336,15 @@ std::optional<std::map<std::string, Value>> validate_parameters(const std::strin
       continue;
     }
     Value fallback = spec.default_value ? *spec.default_value : Value();
-    if (spec.type == ParameterType::Path && fallback.kind() == Value::Kind::String && !fallback.as_string().empty() &&
-        fs::path(fallback.as_string()).is_relative())
-      fallback = Value::string((base_directory / fallback.as_string()).lexically_normal().string());
+    if ((spec.type == ParameterType::Path || spec.type == ParameterType::InputFile) &&
+        fallback.kind() == Value::Kind::String && !fallback.as_string().empty()) {
+      const Value written = relocate(fallback, node_location);
+      fallback = resolve_path(written, base_directory);
+      if (spec.type == ParameterType::InputFile &&
+          !check_input_file(context + ", parameter '" + spec.name + "' (default)", written, fallback, base_directory,
+                            diagnostics))
+        continue;
+    }
     out[spec.name] = relocate(fallback, node_location);
   }
   if (diagnostics.error_count() != errors_before) return std::nullopt;
@@ -381,6 +415,43 @@ struct NodeState {
   std::optional<PluginKind> kind;
   bool resolved = false;
 };
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  return fs::equivalent(a, b, ec);
+}
+
+/// Whether the graph's own plugin_paths name `library`: the file itself or its folder.
+bool named_by_graph(const PluginLibrary& library, const Graph& graph) {
+  for (const fs::path& entry : graph.plugin_paths)
+    if (same_file(entry, library.path()) || same_file(entry, library.path().parent_path())) return true;
+  return false;
+}
+
+/// A plugin name provided by several libraries is an error unless the graph's plugin_paths
+/// name the one found first: a library in a user's folder must not silently replace the
+/// shipped one of the same name. A refused library that may have provided the name (its
+/// file name says so) is a warning: the user may have meant that one.
+void check_library_choice(const GraphNode& node, const PluginRegistry& registry, const Graph& graph,
+                         Diagnostics& diagnostics) {
+  for (const PluginRefusal& refusal : registry.refusals()) {
+    const auto& in_folder = refusal.folder_contents;
+    if (refusal.guessed_name == node.plugin || std::find(in_folder.begin(), in_folder.end(), node.plugin) != in_folder.end())
+      diagnostics.warning(node.plugin_location, "node '" + node.name + "': plugin '" + node.plugin + "' is taken from " +
+                                                    registry.find(node.plugin)->path().string() +
+                                                    "; another library that may provide it was refused: " + refusal.reason);
+  }
+  const std::vector<PluginLibraryPtr> all = registry.providers(node.plugin);
+  if (all.size() < 2 || named_by_graph(*all.front(), graph)) return;
+  std::string files;
+  for (std::size_t k = 0; k < all.size(); ++k)
+    files += (k == 0 ? "" : k + 1 == all.size() ? " and " : ", ") + all[k]->path().string();
+  diagnostics.error(node.plugin_location,
+                    "node '" + node.name + "': plugin '" + node.plugin + "' is provided by " +
+                        std::to_string(all.size()) + " libraries: " + files +
+                        " (the first would shadow the others); name the one to use in the graph, e.g. "
+                        "'plugin_paths: [" + all.front()->path().string() + "]', or remove the others");
+}
 
 void check_edges(const Graph& graph, std::vector<ResolvedNode>& nodes, const std::vector<NodeState>& state,
                  std::vector<int>& order, Diagnostics& diagnostics) {
@@ -575,11 +646,14 @@ std::optional<ValidatedGraph> validate_graph(Graph graph, const PluginRegistry& 
 
   for (const fs::path& p : graph.plugin_paths) {
     std::error_code ec;
-    if (!fs::is_directory(p, ec)) {
+    if (!fs::is_directory(p, ec) && !fs::is_regular_file(p, ec)) {
       const std::size_t k = static_cast<std::size_t>(&p - graph.plugin_paths.data());
-      diagnostics.warning(graph.plugin_path_locations[k], "plugin path '" + p.string() + "' is not a folder");
+      diagnostics.warning(graph.plugin_path_locations[k],
+                          "plugin path '" + p.string() + "' is neither a folder nor a plugin library file");
     }
   }
+  const std::string insecure = registry.insecure_warning();
+  if (!insecure.empty()) diagnostics.warning({}, insecure);
 
   // --set arguments must name a node and a parameter of its plugin.
   for (const ParameterOverride& o : overrides) {
@@ -606,6 +680,7 @@ std::optional<ValidatedGraph> validate_graph(Graph graph, const PluginRegistry& 
     }
     r.kind = r.library->manifest().kind;
     state[i].kind = r.kind;
+    check_library_choice(node, registry, graph, diagnostics);
     const std::string context = "node '" + node.name + "' (" + r.library->name() + ")";
     auto values = validate_parameters(context, node.location, r.library->manifest().parameters,
                                       apply_overrides(node, overrides), graph.directory, diagnostics);
@@ -676,7 +751,12 @@ std::optional<ValidatedGraph> validate_graph(Graph graph, const PluginRegistry& 
         const std::string context = "node '" + r.name + "' (" + r.library->label() + ")" +
                                     (variants.size() > 1 ? " at " + out.sweep->labels[k] : std::string());
         try {
-          r.library->create(*variants[k]);
+          const std::shared_ptr<Plugin> object = r.library->create(*variants[k]);
+          try {
+            object->check_inputs();
+          } catch (const std::exception& e) {
+            diagnostics.error(r.location, context + ": " + e.what());
+          }
         } catch (const ConfigError& e) {
           SourceLocation where;
           std::string rest;

@@ -6,9 +6,10 @@
 /// integrated solution must beat, and position fixes for a loosely coupled model.
 /// Each epoch with a solution: y = ECEF position [m] (or latitude/longitude [rad], height [m]
 /// with coordinates: geodetic), ids = {0, 1, 2}, auxiliary = the 3 x 3 covariance; epochs
-/// without a solution have no measurement. Series "gnss.spp": time, validity, ECEF and
-/// geodetic position, clock bias, satellites, DOPs, residual RMS and NEU sigmas per epoch
-/// (what sink.position_fixes writes). See navigation/gnss_data_sets.hpp.
+/// without a solution have no measurement. Series "gnss.spp": time, validity, status (why an
+/// epoch has no solution: navigation::SppStatus), ECEF and geodetic position, clock bias,
+/// satellites, DOPs, residual RMS and NEU sigmas per epoch (what sink.position_fixes writes).
+/// See navigation/gnss_data_sets.hpp.
 
 #include <mutex>
 #include <string>
@@ -24,6 +25,8 @@ class GnssSppSource final : public Source {
   static PluginManifest manifest();
   explicit GnssSppSource(const Parameters& params);
   DataSetPtr generate(const RunContext& context) override;
+  /// Reads the two files' headers only (navigation::check_rinex_headers).
+  void check_inputs() const override;
 
  private:
   std::string observation_, navigation_;
