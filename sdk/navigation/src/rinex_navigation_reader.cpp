@@ -161,7 +161,7 @@ GpsTime epoch_time(RinexTextFile& file, int year, int month, int day, int hour, 
 }  // namespace
 
 RinexNavigationData read_rinex_navigation_header(const std::string& path) {
-  RinexTextFile file(path);
+  RinexTextFile file(path, "the RINEX navigation file");
   RinexNavigationData data;
   data.path = path;
   read_header(file, data);

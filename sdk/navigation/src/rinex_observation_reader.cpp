@@ -260,7 +260,7 @@ RinexObservationData read_rinex_observation(const std::string& path) {
 }
 
 RinexObservationData read_rinex_observation_header(const std::string& path) {
-  RinexTextFile file(path);
+  RinexTextFile file(path, "the RINEX observation file");
   RinexObservationData data;
   data.path = path;
   read_header(file, data.header);
