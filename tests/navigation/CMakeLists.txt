@@ -14,7 +14,7 @@ target_compile_definitions(navigation_test_support PUBLIC
   ESTGRAPH_CONFIG_DIR="${ESTGRAPH_CONFIG_DIR}"
   ESTGRAPH_BUILD_PLUGIN_DIR="${ESTGRAPH_BUILD_PLUGIN_DIR}")
 
-foreach(name test_earth_model test_rotation test_trajectory_imu test_imu_error_model
+foreach(name test_earth_model test_rotation test_trajectory_imu test_sampled_trajectory test_imu_error_model
              test_strapdown_mechanization test_ins_plugins)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE navigation_test_support GTest::gtest_main)

@@ -13,7 +13,7 @@ TrajectoryGenerator make_trajectory(const ins_gnss_simulator::Scenario& scenario
                              scenario.trajectory_step);
 }
 
-ErrorSummary mechanize_against_truth(const TrajectoryGenerator& trajectory, const ImuSeries& imu) {
+ErrorSummary mechanize_against_truth(const Trajectory& trajectory, const ImuSeries& imu) {
   const StrapdownMechanization ins;
   ErrorSummary summary;
   ins.run(imu, trajectory.state(imu.time.front()), [&](int, const NominalSample& sample) {

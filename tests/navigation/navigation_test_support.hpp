@@ -23,6 +23,6 @@ struct ErrorSummary {
   double max_horizontal = 0.0, max_vertical = 0.0, max_attitude = 0.0, max_velocity = 0.0;
 };
 /// Mechanizes `imu` from the truth at its first time and compares with the truth at every row.
-ErrorSummary mechanize_against_truth(const TrajectoryGenerator& trajectory, const ImuSeries& imu);
+ErrorSummary mechanize_against_truth(const Trajectory& trajectory, const ImuSeries& imu);
 
 }  // namespace estgraph::navigation::testing

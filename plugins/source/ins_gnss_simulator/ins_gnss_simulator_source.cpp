@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
@@ -170,7 +171,9 @@ InsGnssSimulatorSource::InsGnssSimulatorSource(const Parameters& params) {
     if (std::abs(n - std::round(n)) > 1e-6) {
       std::ostringstream m;
       m << scenario_.file.string() << ": the duration " << scenario_.duration
-        << " s is not a whole number of periods at " << rate << " Hz (node '" << params.node() << "')";
+        << " s is not a whole number of periods at " << rate << " Hz";
+      if (scenario_.recorded_trajectory) m << " (set 'duration' to simulate a shorter part of the recorded path)";
+      m << " (node '" << params.node() << "')";
       throw ConfigError(m.str());
     }
   }
@@ -180,6 +183,8 @@ InsGnssSimulatorSource::InsGnssSimulatorSource(const Parameters& params) {
   canonical_file_ = std::filesystem::weakly_canonical(scenario_.file, ignored).string();
   if (canonical_file_.empty()) canonical_file_ = scenario_.file.string();
   content_hash_ = hash_file(scenario_.file, kFnvOffset);
+  // A recorded path's file is part of the truth: an edited file must not hit a stale cache entry.
+  if (!scenario_.trajectory_file.empty()) content_hash_ = hash_file(scenario_.trajectory_file, content_hash_);
   if (scenario_.gnss && !scenario_.gnss.IsNull()) {  // a default YAML::Node is Null, not absent
     // Parsed and its navigation file read now (or found in the process-wide cache), so a bad
     // section fails before the first run.
@@ -204,8 +209,11 @@ std::shared_ptr<const InsGnssSimulatorSource::Truth> InsGnssSimulatorSource::tru
     const TruthKey key(canonical_file_, content_hash_, scenario_.imu_rate_hz, static_cast<int>(scenario_.imu_kind));
     truth_ = truth_cache().get(key, [this] {
       Truth t;
-      const nav::TrajectoryGenerator trajectory(scenario_.start, scenario_.segments, nav::EarthModel::wgs84(),
-                                                scenario_.trajectory_step);
+      std::optional<nav::TrajectoryGenerator> generator;
+      if (!scenario_.recorded_trajectory)
+        generator.emplace(scenario_.start, scenario_.segments, nav::EarthModel::wgs84(), scenario_.trajectory_step);
+      const nav::Trajectory& trajectory =
+          scenario_.recorded_trajectory ? static_cast<const nav::Trajectory&>(*scenario_.recorded_trajectory) : *generator;
       const nav::ImuSimulator simulator(trajectory);
       t.imu = simulator.simulate(scenario_.imu_rate_hz, scenario_.imu_kind);
       t.imu_table = t.imu.to_table();
@@ -274,8 +282,9 @@ DataSetPtr InsGnssSimulatorSource::generate(const RunContext& context) {
   a["epoch.rate_hz"] = Value::real(scenario_.epoch_rate_hz);
   a["scenario.file"] = Value::string(scenario_.file.string());
   a["scenario.name"] = Value::string(scenario_.name);
-  // The trajectory's phases, for per-segment tables (e.g. the learners' observability table).
-  {
+  // The trajectory's phases, for per-segment tables (e.g. the learners' observability table);
+  // a recorded path has none (those tables then use fixed windows).
+  if (!scenario_.segments.empty()) {
     Eigen::VectorXd ends(static_cast<Eigen::Index>(scenario_.segments.size()));
     Value::List types;
     double end = scenario_.start.time;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "estgraph/error.hpp"
+#include "estgraph/navigation/trajectory_text_file.hpp"
 
 namespace estgraph::ins_gnss_simulator {
 
@@ -179,6 +180,76 @@ void read_imu(const Reader& r, const YAML::Node& node, Scenario& scenario) {
   non_negative("gyro_bias_random_walk", e.gyro_bias_random_walk);
 }
 
+/// trajectory: { file, columns, ... }: the samples of a recorded path, read and splined now so
+/// that a bad file fails when the scenario is read.
+void read_recorded_trajectory(const Reader& r, const YAML::Node& node, const YAML::Node& duration, Scenario& s) {
+  r.check_keys(node,
+               {"file", "columns", "delimiter", "comment", "header_lines", "time_scale", "time_offset",
+                "minimum_track_speed"},
+               "trajectory (from a file; 'start' and 'segments' describe an analytic trajectory instead)");
+  const std::filesystem::path file = r.text(node["file"], "trajectory.file");
+  s.trajectory_file = file.is_absolute() ? file : s.file.parent_path() / file;
+  navigation::TrajectoryTextFormat format;
+  const YAML::Node columns = r.require(node, "columns", "trajectory");
+  if (!columns.IsSequence() || columns.size() == 0)
+    r.fail(columns, "trajectory.columns must be a list of column names, e.g. [t, lat_deg, lon_deg, h]");
+  for (const YAML::Node& c : columns) {
+    try {
+      format.columns.push_back(navigation::parse_trajectory_column(r.text(c, "a trajectory column")));
+    } catch (const ConfigError& e) {
+      r.fail(c, e.what());
+    }
+  }
+  auto character = [&](const char* key, char& out) {
+    if (!node[key]) return;
+    const std::string text = r.text(node[key], std::string("trajectory.") + key);
+    if (text.size() != 1) r.fail(node[key], std::string("trajectory.") + key + " must be one character, got '" + text + "'");
+    out = text[0];
+  };
+  character("delimiter", format.delimiter);
+  character("comment", format.comment);
+  if (node["header_lines"]) {
+    const double lines = r.number(node["header_lines"], "trajectory.header_lines");
+    if (!(lines >= 0.0) || lines != std::floor(lines))
+      r.fail(node["header_lines"], "trajectory.header_lines must be a whole number >= 0");
+    format.header_lines = static_cast<int>(lines);
+  }
+  if (node["time_scale"]) format.time_scale = r.number(node["time_scale"], "trajectory.time_scale");
+  if (node["time_offset"]) format.time_offset = r.number(node["time_offset"], "trajectory.time_offset");
+  try {
+    format.validate();
+  } catch (const ConfigError& e) {
+    r.fail(columns, e.what());
+  }
+  navigation::SampledTrajectoryOptions options;
+  options.source = s.trajectory_file.string();
+  if (node["minimum_track_speed"]) {
+    options.minimum_track_speed = r.number(node["minimum_track_speed"], "trajectory.minimum_track_speed");
+    if (!(options.minimum_track_speed > 0.0)) r.fail(node["minimum_track_speed"], "trajectory.minimum_track_speed must be > 0 m/s");
+  }
+  std::vector<navigation::TrajectorySample> samples =
+      navigation::read_trajectory_text_file(s.trajectory_file.string(), format);
+  if (duration && !samples.empty()) options.end_time = samples.front().time + s.duration;
+  if (duration && samples.size() >= 2 && s.duration > samples.back().time - samples.front().time + 1e-9) {
+    std::ostringstream m;
+    m << "duration " << s.duration << " s is longer than the recorded path in " << s.trajectory_file.string() << " ("
+      << samples.back().time - samples.front().time << " s)";
+    r.fail(duration, m.str());
+  }
+  s.recorded_trajectory = std::make_shared<const navigation::SampledTrajectory>(std::move(samples), options);
+  const navigation::TrajectoryPoint first = s.recorded_trajectory->at(s.recorded_trajectory->start_time());
+  s.duration = s.recorded_trajectory->duration();
+  s.start.where = r.where(node);
+  s.start.time = first.state.time;
+  s.start.latitude = first.state.latitude;
+  s.start.longitude = first.state.longitude;
+  s.start.height = first.state.height;
+  s.start.heading = first.euler(2);
+  s.start.speed = first.state.v_n.norm();
+  s.start.pitch = first.euler(1);
+  s.start.roll = first.euler(0);
+}
+
 }  // namespace
 
 namespace {
@@ -203,9 +274,15 @@ Scenario read_scenario_unchecked(const std::filesystem::path& file) {
     r.fail(version, "unsupported scenario format version '" + version.Scalar() + "' (this reader knows 1)");
   s.name = root["name"] ? r.text(root["name"], "name") : file.stem().string();
   if (root["description"]) s.description = r.text(root["description"], "description");
-  const YAML::Node duration = r.require(root, "duration", "a scenario file");
-  s.duration = r.number(duration, "duration");
-  if (!(s.duration > 0.0)) r.fail(duration, "duration must be > 0 s");
+  const YAML::Node trajectory = r.require(root, "trajectory", "a scenario file");
+  r.require_map(trajectory, "trajectory");
+  const bool from_file = static_cast<bool>(trajectory["file"]);
+  // A recorded path defines its own span; `duration` may shorten it.
+  const YAML::Node duration = from_file ? root["duration"] : r.require(root, "duration", "a scenario file");
+  if (duration) {
+    s.duration = r.number(duration, "duration");
+    if (!(s.duration > 0.0)) r.fail(duration, "duration must be > 0 s");
+  }
   if (const YAML::Node epochs = root["epochs"]) {
     r.require_map(epochs, "epochs");
     r.check_keys(epochs, {"rate_hz"}, "epochs");
@@ -213,9 +290,17 @@ Scenario read_scenario_unchecked(const std::filesystem::path& file) {
     if (!(s.epoch_rate_hz > 0.0)) r.fail(epochs["rate_hz"], "epochs.rate_hz must be > 0");
   }
 
-  const YAML::Node trajectory = r.require(root, "trajectory", "a scenario file");
-  r.require_map(trajectory, "trajectory");
-  r.check_keys(trajectory, {"step", "start", "segments"}, "trajectory");
+  if (from_file) {
+    read_recorded_trajectory(r, trajectory, duration, s);
+    read_imu(r, r.require(root, "imu", "a scenario file"), s);
+    if (root["gnss"]) {
+      s.gnss = root["gnss"];
+      s.gnss_where = r.where(root["gnss"]);
+    }
+    return s;
+  }
+  r.check_keys(trajectory, {"step", "start", "segments"},
+               "trajectory (or give 'file' and 'columns' for a recorded path)");
   if (trajectory["step"]) {
     s.trajectory_step = r.number(trajectory["step"], "trajectory.step");
     if (!(s.trajectory_step > 0.0 && s.trajectory_step <= 0.1))

@@ -23,6 +23,18 @@
 ///                                       # duration, ramp, acceleration, deceleration, to_speed,
 ///                                       # turn_rate_deg_s, heading_change_deg, to_flight_path_deg,
 ///                                       # to_pitch_deg, to_roll_deg, bank (coordinated | none)
+///
+///     # or, instead of start/segments, a recorded path (navigation/trajectory_text_file.hpp,
+///     # navigation/sampled_trajectory.hpp); `duration` is then optional (default: the file's span)
+///     trajectory:
+///       file: recorded-drive.csv        # relative to this file
+///       columns: [t, lat_deg, lon_deg, h, roll_deg, pitch_deg, yaw_deg]  # attitude optional
+///       delimiter: ","                  # optional; " " = runs of blanks
+///       comment: "#"                    # optional
+///       header_lines: 1                 # optional
+///       time_scale: 1                   # optional, s per unit of t
+///       time_offset: 0                  # optional, s
+///       minimum_track_speed: 0.5        # optional, m/s: below, a derived heading is held
 ///     imu:
 ///       rate_hz: 100
 ///       kind: rates                     # rates | increments
@@ -41,11 +53,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "estgraph/navigation/imu_error_model.hpp"
 #include "estgraph/navigation/imu_sample.hpp"
+#include "estgraph/navigation/sampled_trajectory.hpp"
 #include "estgraph/navigation/trajectory_segment.hpp"
 
 namespace estgraph::ins_gnss_simulator {
@@ -57,8 +71,11 @@ struct Scenario {
   double duration = 0.0;        ///< s
   double epoch_rate_hz = 1.0;   ///< measurement epochs per second
   double trajectory_step = 0.01;  ///< s
-  navigation::TrajectoryStart start;
-  std::vector<navigation::TrajectorySegment> segments;
+  navigation::TrajectoryStart start;  ///< of a recorded path: its first sample (for reference)
+  std::vector<navigation::TrajectorySegment> segments;  ///< empty for a recorded path
+  /// `trajectory: { file: ... }`: the recorded path (null for an analytic trajectory).
+  std::shared_ptr<const navigation::SampledTrajectory> recorded_trajectory;
+  std::filesystem::path trajectory_file;  ///< its file, resolved against the scenario's folder
   double imu_rate_hz = 100.0;
   navigation::ImuInputKind imu_kind = navigation::ImuInputKind::Rates;
   navigation::ImuErrorParameters imu_errors;

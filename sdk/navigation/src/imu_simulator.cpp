@@ -16,7 +16,7 @@ constexpr double kWeights[6] = {0.1713244923791704, 0.3607615730481386, 0.467913
                                 0.4679139345726910, 0.3607615730481386, 0.1713244923791704};
 }  // namespace
 
-ImuSimulator::ImuSimulator(const TrajectoryGenerator& trajectory) : trajectory_(trajectory) {}
+ImuSimulator::ImuSimulator(const Trajectory& trajectory) : trajectory_(trajectory) {}
 
 ImuRates ImuSimulator::rates(double t) const { return rates(trajectory_.at(t)); }
 

@@ -1,6 +1,7 @@
 #pragma once
 /// \file imu_simulator.hpp
-/// Exact, error-free IMU outputs of a vehicle moving along a TrajectoryGenerator's motion,
+/// Exact, error-free IMU outputs of a vehicle moving along a Trajectory (analytic segments or
+/// a recorded path, trajectory.hpp),
 /// derived from the continuous motion (never from the mechanization's discrete steps):
 ///
 ///   ω_ib_b = C_n_b (ω_ie_n + ω_en_n) + ω_nb_b
@@ -13,7 +14,7 @@
 /// split at the trajectory's breakpoints so that each quadrature sees a smooth integrand.
 
 #include "estgraph/navigation/imu_sample.hpp"
-#include "estgraph/navigation/trajectory_generator.hpp"
+#include "estgraph/navigation/trajectory.hpp"
 
 namespace estgraph::navigation {
 
@@ -25,7 +26,7 @@ struct ImuRates {
 class ImuSimulator {
  public:
   /// Keeps a reference to `trajectory` (and its EarthModel).
-  explicit ImuSimulator(const TrajectoryGenerator& trajectory);
+  explicit ImuSimulator(const Trajectory& trajectory);
 
   /// Exact specific force and angular rate at time t.
   ImuRates rates(double t) const;
@@ -39,7 +40,7 @@ class ImuSimulator {
   std::vector<double> sample_times(double rate_hz) const;
 
  private:
-  const TrajectoryGenerator& trajectory_;
+  const Trajectory& trajectory_;
 };
 
 }  // namespace estgraph::navigation

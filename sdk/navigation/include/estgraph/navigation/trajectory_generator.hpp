@@ -20,40 +20,29 @@
 
 #include "estgraph/navigation/earth_model.hpp"
 #include "estgraph/navigation/navigation_state.hpp"
+#include "estgraph/navigation/trajectory.hpp"
 #include "estgraph/navigation/trajectory_segment.hpp"
 
 namespace estgraph::navigation {
 
-/// The true motion at one instant.
-struct TrajectoryPoint {
-  NavigationState state;                                  ///< t, φ, λ, h, v_n, q_b_n
-  Eigen::Vector3d a_n = Eigen::Vector3d::Zero();          ///< d(v_n)/dt of the NED components, m/s²
-  Eigen::Vector3d euler = Eigen::Vector3d::Zero();        ///< roll, pitch, yaw (yaw in (−π, π]), rad
-  Eigen::Vector3d euler_rates = Eigen::Vector3d::Zero();  ///< their time derivatives, rad/s
-  Eigen::Vector3d w_nb_b = Eigen::Vector3d::Zero();       ///< body rate w.r.t. NED, body axes, rad/s
-  Eigen::Matrix3d C_b_n = Eigen::Matrix3d::Identity();
-};
-
-class TrajectoryGenerator {
+class TrajectoryGenerator : public Trajectory {
  public:
   /// Validates the segments (ConfigError naming the segment's `where` and index) and
   /// integrates the position. Keeps a reference to `earth`.
   TrajectoryGenerator(TrajectoryStart start, std::vector<TrajectorySegment> segments,
                       const EarthModel& earth = EarthModel::wgs84(), double maximum_step = 0.01);
 
-  double start_time() const { return start_.time; }
-  double end_time() const { return end_time_; }
-  double duration() const { return end_time_ - start_.time; }
-  const EarthModel& earth() const { return earth_; }
+  double start_time() const override { return start_.time; }
+  double end_time() const override { return end_time_; }
+  const EarthModel& earth() const override { return earth_; }
   const TrajectoryStart& start() const { return start_; }
   const std::vector<TrajectorySegment>& segments() const { return segments_; }
   /// Times where the motion is only C⁴ (segment bounds and ends of ramps), sorted, including
   /// start and end: quadrature of IMU increments splits its intervals here.
-  const std::vector<double>& breakpoints() const { return breakpoints_; }
+  const std::vector<double>& breakpoints() const override { return breakpoints_; }
 
   /// The true motion at t in [start_time(), end_time()] (1e-9 s of slack); throws DataError outside.
-  TrajectoryPoint at(double t) const;
-  NavigationState state(double t) const { return at(t).state; }
+  TrajectoryPoint at(double t) const override;
 
  private:
   struct Plan {
