@@ -35,3 +35,11 @@ if(TARGET estgraph)
   add_test(NAME navigation.open_loop_ins_cli
     COMMAND sh -c "rm -rf '${NAVIGATION_CLI_OUT}' && '$<TARGET_FILE:estgraph>' run '${ESTGRAPH_CONFIG_DIR}/examples/open_loop_ins.yaml' --out '${NAVIGATION_CLI_OUT}' --set ins.figure=false && test -s '${NAVIGATION_CLI_OUT}/runs/run-0000/open_loop_ins_error.csv' && grep -q final_horizontal_error_m '${NAVIGATION_CLI_OUT}/metrics.csv'")
 endif()
+
+# Sensors along a recorded path: configs/examples/trajectory_from_file.yaml through the command
+# line; the error-free IMU mechanized must return the path (final horizontal error < 1 mm).
+if(TARGET estgraph)
+  set(NAVIGATION_RECORDED_OUT ${CMAKE_CURRENT_BINARY_DIR}/trajectory_from_file_cli)
+  add_test(NAME navigation.trajectory_from_file_cli
+    COMMAND sh -c "rm -rf '${NAVIGATION_RECORDED_OUT}' && '$<TARGET_FILE:estgraph>' run '${ESTGRAPH_CONFIG_DIR}/examples/trajectory_from_file.yaml' --out '${NAVIGATION_RECORDED_OUT}' --set ins.figure=false --set ins.series=imu.true && test -s '${NAVIGATION_RECORDED_OUT}/runs/run-0000/open_loop_ins_error.csv' && awk -F, 'NR == 2 { exit !($3 < 1e-3) }' '${NAVIGATION_RECORDED_OUT}/metrics.csv'")
+endif()

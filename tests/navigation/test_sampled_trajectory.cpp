@@ -19,7 +19,10 @@
 #include "estgraph/navigation/natural_quintic_spline.hpp"
 #include "estgraph/navigation/sampled_trajectory.hpp"
 #include "estgraph/navigation/trajectory_text_file.hpp"
+#include "estgraph/navigation/ins_data_set.hpp"
+#include "ins_gnss_simulator_source.hpp"
 #include "navigation_test_support.hpp"
+#include "scenario_file.hpp"
 
 namespace estgraph::navigation {
 namespace {
@@ -366,6 +369,85 @@ TEST(TrajectoryTextFile, ColumnsAreDeclaredWithTheirUnits) {
   EXPECT_DOUBLE_EQ(samples[1].time, 100.1);
   EXPECT_DOUBLE_EQ(samples[1].latitude, 0.7);
   EXPECT_EQ(samples[1].where, "inline:2");
+}
+
+// ---- the scenario file and source.ins_gnss_simulator ----
+
+using ins_gnss_simulator::InsGnssSimulatorSource;
+using ins_gnss_simulator::read_scenario;
+
+Parameters simulator_parameters(const std::string& scenario) {
+  std::map<std::string, Value> values;
+  const PluginManifest manifest = InsGnssSimulatorSource::manifest();  // outlives the loop
+  for (const ParameterSpec& spec : manifest.parameters.specs())
+    values[spec.name] = spec.default_value.value_or(Value());
+  values["scenario"] = Value::string(scenario);
+  return Parameters("data", values);
+}
+
+TEST(RecordedPathScenario, SimulatesTheImuAlongTheRecordedDrive) {
+  const ins_gnss_simulator::Scenario s = read_scenario(testing::scenario_path("recorded-drive"));
+  ASSERT_TRUE(s.recorded_trajectory);
+  EXPECT_TRUE(s.segments.empty());
+  EXPECT_FALSE(s.recorded_trajectory->attitude_given());
+  EXPECT_EQ(s.recorded_trajectory->sample_count(), 601u);
+  EXPECT_DOUBLE_EQ(s.duration, 120.0);
+  EXPECT_NEAR(s.start.latitude, 43.5651 * kDegree, 1e-12);
+  EXPECT_NEAR(s.start.heading, 35.0 * kDegree, 1e-3);  // the track heading, held while at rest
+
+  InsGnssSimulatorSource source(simulator_parameters(testing::scenario_path("recorded-drive")));
+  RunContext context;
+  context.seed = 1;
+  const DataSetPtr data = source.generate(context);
+  EXPECT_EQ(data->series.at(ins_data::kImuSeries).rows(), 12001);
+  EXPECT_EQ(data->series.at(ins_data::kTrajectorySeries).rows(), 12001);
+  EXPECT_EQ(data->epochs.size(), 120u);
+  EXPECT_EQ(data->attributes.count("trajectory.segment_end_times"), 0u);  // no segments: fixed windows
+  // The error-free IMU mechanized from the first sample returns the recorded path.
+  const ImuSeries truth = ImuSimulator(*s.recorded_trajectory).simulate(100.0, ImuInputKind::Rates);
+  const testing::ErrorSummary e = testing::mechanize_against_truth(*s.recorded_trajectory, truth);
+  std::printf("recorded-drive, error-free IMU mechanized: final horizontal %.2e m, vertical %.2e m\n",
+              e.final.horizontal(), e.final.vertical());
+  EXPECT_LT(e.max_horizontal, 1e-3);
+  EXPECT_LT(e.max_vertical, 1e-3);
+}
+
+std::string scenario_error(const std::string& trajectory, const std::string& csv = "",
+                           const std::string& extra = "") {
+  if (!csv.empty()) write_file("path.csv", csv);
+  const std::string path = write_file("scenario.yaml", "scenario: 1\n" + extra + "trajectory:\n" + trajectory +
+                                                           "imu: { rate_hz: 10 }\n");
+  try {
+    read_scenario(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(RecordedPathScenario, BadTrajectorySectionsNameTheFileAndLine) {
+  const std::string dir = temporary("").string();
+  const std::string csv = "t,lat,lon,h\n0,45,7,100\n1,45.0001,7,100\n2,45.0002,7,100\n";
+  const std::string good = "  file: path.csv\n  columns: [t, lat_deg, lon_deg, h]\n  header_lines: 1\n";
+  EXPECT_EQ(scenario_error(good, csv), "no error");
+  EXPECT_EQ(scenario_error(good, csv, "duration: 3\n"),
+            dir + "scenario.yaml:2:11: duration 3 s is longer than the recorded path in " + dir + "path.csv (2 s)");
+  EXPECT_EQ(scenario_error(good + "  segments: []\n", csv),
+            dir + "scenario.yaml:6:3: unknown key 'segments' in trajectory (from a file; 'start' and 'segments' "
+                  "describe an analytic trajectory instead) (allowed: columns, comment, delimiter, file, header_lines, "
+                  "minimum_track_speed, time_offset, time_scale)");
+  EXPECT_EQ(scenario_error("  file: path.csv\n  columns: [t, lat, lon_deg, h]\n", csv),
+            dir + "scenario.yaml:4:16: trajectory column 'lat' is not one of: t, lat_deg, lat_rad, lon_deg, lon_rad, h, "
+                  "roll_deg, roll_rad, pitch_deg, pitch_rad, yaw_deg, yaw_rad, - (ignored)");
+  EXPECT_EQ(scenario_error("  file: path.csv\n", csv), dir + "scenario.yaml:3:3: trajectory needs the key 'columns'");
+  EXPECT_EQ(scenario_error(good, "t,lat,lon,h\n0,45,7,100\n1,45.0001,7,100\n1,45.0002,7,100\n"),
+            dir + "path.csv:4: duplicate trajectory time stamp t = 1 s (also at " + dir + "path.csv:3)");
+  EXPECT_EQ(scenario_error("  file: nowhere.csv\n  columns: [t, lat_deg, lon_deg, h]\n"),
+            dir + "nowhere.csv: cannot open the trajectory file (does the file exist?)");
+  // Without `file`, the analytic keys are expected, and the message says how to give a file.
+  EXPECT_EQ(scenario_error("  columns: [t]\n", csv, "duration: 2\n"),
+            dir + "scenario.yaml:4:3: unknown key 'columns' in trajectory (or give 'file' and 'columns' for a recorded "
+                  "path) (allowed: segments, start, step)");
 }
 
 }  // namespace

@@ -22,8 +22,10 @@
 ///
 /// How close to the real motion: the spline reproduces a smooth motion sampled at interval h with
 /// an error in acceleration of order h⁴ times its sixth derivative, and positions must be
-/// precise to match: noise σ in the positions appears in dv_n/dt amplified by about 30 σ/h²
-/// (smooth a noisy recorded path before, e.g. take a post-processed solution, not raw fixes).
+/// precise to match: white noise σ in the positions appears in dv_n/dt as about 4 σ/h² RMS
+/// (15 σ/h² at worst over 1000 intervals; measured), e.g. 4 m/s² for σ = 1 cm at 10 Hz. The
+/// spline interpolates, it does not smooth: give a smooth path (a smoothed post-processed
+/// solution, a planned path), not raw fixes.
 /// Reproducing takeoff-510 from its own samples at 10 Hz: see tests/navigation/test_sampled_trajectory.cpp.
 
 #include <Eigen/Core>
