@@ -412,6 +412,20 @@ TEST(RecordedPathScenario, SimulatesTheImuAlongTheRecordedDrive) {
   EXPECT_LT(e.max_vertical, 1e-3);
 }
 
+TEST(RecordedPathScenario, AnEditedTrajectoryFileIsNotServedFromTheCache) {
+  const std::string scenario = write_file("cached.yaml",
+                                          "scenario: 1\ntrajectory:\n  file: cached.csv\n  columns: [t, lat_deg, lon_deg, h]\n"
+                                          "imu: { rate_hz: 10 }\n");
+  RunContext context;
+  write_file("cached.csv", "0,45,7,100\n1,45.0001,7,100\n2,45.0002,7,100\n");
+  const std::size_t before = InsGnssSimulatorSource::truths_built();
+  const Table first = InsGnssSimulatorSource(simulator_parameters(scenario)).generate(context)->series.at(ins_data::kTrajectorySeries);
+  write_file("cached.csv", "0,45,7,100\n1,45.0001,7,100\n2,45.0003,7,100\n");  // same size, other path
+  const Table second = InsGnssSimulatorSource(simulator_parameters(scenario)).generate(context)->series.at(ins_data::kTrajectorySeries);
+  EXPECT_EQ(InsGnssSimulatorSource::truths_built(), before + 2);
+  EXPECT_NE(first.data, second.data);
+}
+
 std::string scenario_error(const std::string& trajectory, const std::string& csv = "",
                            const std::string& extra = "") {
   if (!csv.empty()) write_file("path.csv", csv);
