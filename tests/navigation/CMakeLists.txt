@@ -14,7 +14,7 @@ target_compile_definitions(navigation_test_support PUBLIC
   ESTGRAPH_CONFIG_DIR="${ESTGRAPH_CONFIG_DIR}"
   ESTGRAPH_BUILD_PLUGIN_DIR="${ESTGRAPH_BUILD_PLUGIN_DIR}")
 
-foreach(name test_earth_model test_rotation test_trajectory_imu test_imu_error_model
+foreach(name test_earth_model test_rotation test_trajectory_imu test_sampled_trajectory test_imu_error_model
              test_strapdown_mechanization test_ins_plugins)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE navigation_test_support GTest::gtest_main)
@@ -34,4 +34,12 @@ if(TARGET estgraph)
   set(NAVIGATION_CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/open_loop_ins_cli)
   add_test(NAME navigation.open_loop_ins_cli
     COMMAND sh -c "rm -rf '${NAVIGATION_CLI_OUT}' && '$<TARGET_FILE:estgraph>' run '${ESTGRAPH_CONFIG_DIR}/examples/open_loop_ins.yaml' --out '${NAVIGATION_CLI_OUT}' --set ins.figure=false && test -s '${NAVIGATION_CLI_OUT}/runs/run-0000/open_loop_ins_error.csv' && grep -q final_horizontal_error_m '${NAVIGATION_CLI_OUT}/metrics.csv'")
+endif()
+
+# Sensors along a recorded path: configs/examples/trajectory_from_file.yaml through the command
+# line; the error-free IMU mechanized must return the path (final horizontal error < 1 mm).
+if(TARGET estgraph)
+  set(NAVIGATION_RECORDED_OUT ${CMAKE_CURRENT_BINARY_DIR}/trajectory_from_file_cli)
+  add_test(NAME navigation.trajectory_from_file_cli
+    COMMAND sh -c "rm -rf '${NAVIGATION_RECORDED_OUT}' && '$<TARGET_FILE:estgraph>' run '${ESTGRAPH_CONFIG_DIR}/examples/trajectory_from_file.yaml' --out '${NAVIGATION_RECORDED_OUT}' --set ins.figure=false --set ins.series=imu.true && test -s '${NAVIGATION_RECORDED_OUT}/runs/run-0000/open_loop_ins_error.csv' && awk -F, 'NR == 2 { exit !($3 < 1e-3) }' '${NAVIGATION_RECORDED_OUT}/metrics.csv'")
 endif()
