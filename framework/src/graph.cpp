@@ -313,7 +313,11 @@ Graph read_graph_text(const std::string& text, const std::string& file, const fs
       // It names the results folder: a folder name has at most 255 bytes, with room to spare
       // for the temporary sibling a campaign is written to.
       constexpr std::size_t kMaxGraphNameLength = 128;
-      if (!is_graph_name(graph.name))
+      if (graph.name == "." || graph.name == "..")
+        diagnostics.error(name->location(), "name '" + graph.name +
+                                                "' cannot name a results folder (results/<name>): it is a folder's own "
+                                                "or its parent's name; choose a name of letters, digits and _ . + -");
+      else if (!is_graph_name(graph.name))
         diagnostics.error(name->location(), "name '" + printable_text(graph.name) +
                                                 "': expected letters, digits and _ . + - (it names the results folder)");
       else if (graph.name.size() > kMaxGraphNameLength)

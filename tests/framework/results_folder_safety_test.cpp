@@ -336,14 +336,15 @@ TEST(ResultsFolderSafety, AGraphCannotNameAResultsFolderOutsideTheWorkingDirecto
                 .find("absolute.yaml:18:14: error: outputs.directory '/tmp/escaped' is an absolute path: a graph may "
                       "only name a results folder below the working directory"),
             std::string::npos);
-  // The default folder results/<name>: a name of ".." would be the working directory's parent.
+  // The default folder results/<name>: a name of ".." would be the working directory's parent
+  // (refused by the graph's name rule before the results folder is formed).
   std::string text = read(kGraphs / "toy_chain.yaml");
   text.replace(text.find("name: toy_chain"), 15, "name: \"..\"");
   text = text.substr(0, text.find("outputs:"));
   const fs::path named = scratch("graphs_named") / "named.yaml";
   write(named, text);
   EXPECT_NE(message_of<fw::GraphError>([&] { fw::load_graph(named, {}, {kGood}); })
-                .find("error: the default results folder 'results/..' (results/<name>) has a '..' component"),
+                .find("error: name '..' cannot name a results folder (results/<name>)"),
             std::string::npos);
   // Nothing was created for any of them.
   EXPECT_FALSE(fs::exists(kWork / "escaped"));
