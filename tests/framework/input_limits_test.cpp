@@ -63,7 +63,7 @@ TEST(InputLimits, LongGraphNameIsAnErrorNotACrash) {
   EXPECT_TRUE(contains(e, "node name '9aaaa")) << e.substr(0, 400);
   EXPECT_TRUE(contains(e, "' is not valid: expected letters, digits and '_', not starting with a digit")) << e.substr(0, 400);
   // ".." would name the results folder's parent.
-  EXPECT_TRUE(contains(graph_errors(kHead + "name: ..\n"), "name '..': expected letters"));
+  EXPECT_TRUE(contains(graph_errors(kHead + "name: ..\n"), "name '..' cannot name a results folder"));
 }
 
 TEST(InputLimits, IntegerOfTensOfThousandsOfDigitsIsAnErrorNamingKeyAndLine) {
