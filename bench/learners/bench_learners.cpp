@@ -3,7 +3,8 @@
 //   BM_Relinearize         model.tight_ins_gps re-mechanised and rediscretised at a new Θ
 //   BM_CramerRao           one bound evaluation: UKF pass with P_xy + sensitivity recursion
 //   BM_ScoringLearner      learner.scoring, relinearised every iteration, to convergence
-//                          (estimation only: cramer_rao off)
+//                          (estimation only: cramer_rao off); ...FromOpenLoop: the first pass on
+//                          bind()'s linearisation (relinearize_at_start: false, as the configs)
 //   BM_SquaremLearner      learner.em + SQUAREM, relinearised every cycle (cramer_rao off)
 // Counters: e_step_equivalents = learner time / median E-step time of this process.
 #include <benchmark/benchmark.h>
@@ -132,11 +133,22 @@ void run_learner(benchmark::State& state, std::map<std::string, Value> given) {
   state.counters["e_steps"] = result.e_steps;
   state.counters["iterations"] = result.iterations;
   state.counters["e_step_equivalents"] = seconds / e_step_seconds();
+  // The learner's own work: its time minus the model's relinearisations (scoring reports them).
+  if (auto it = result.diagnostics.find("time_relinearize_s"); it != result.diagnostics.end())
+    state.counters["e_step_equivalents_without_relinearization"] = (seconds - it->second) / e_step_seconds();
+  if (auto it = result.diagnostics.find("relinearizations"); it != result.diagnostics.end())
+    state.counters["relinearizations"] = it->second;
   state.counters["converged"] = result.converged;
 }
 
 void BM_ScoringLearner(benchmark::State& state) { run_learner<plugins::FisherScoringLearner>(state, {}); }
 BENCHMARK(BM_ScoringLearner)->Apply(Repeat)->Iterations(1);
+
+// As configs/paper/*.yaml run it: the first pass on bind()'s open-loop linearisation.
+void BM_ScoringLearnerFromOpenLoop(benchmark::State& state) {
+  run_learner<plugins::FisherScoringLearner>(state, {{"relinearize_at_start", Value::boolean(false)}});
+}
+BENCHMARK(BM_ScoringLearnerFromOpenLoop)->Apply(Repeat)->Iterations(1);
 
 void BM_SquaremLearner(benchmark::State& state) {
   run_learner<plugins::ExpectationMaximizationLearner>(
