@@ -21,9 +21,10 @@ if [ "$which" != all ] && [[ " ${targets[*]} " != *" $which "* ]]; then
   echo "$0: unknown target '$which'; targets: ${targets[*]}" >&2
   exit 2
 fi
-export CCACHE_BASEDIR=${CCACHE_BASEDIR:-/work} CCACHE_DIR=${CCACHE_DIR:-/work/.ccache} CCACHE_NOHASHDIR=1
+bash "$here/scripts/install-dependencies.sh" fuzz
+# ESTGRAPH_FUZZ_CCACHE=1: compile through ccache (with the caller's CCACHE_* settings).
 launcher=()
-if command -v ccache >/dev/null; then
+if [ "${ESTGRAPH_FUZZ_CCACHE:-0}" = 1 ] && command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
 if [ ! -f "$build/CMakeCache.txt" ]; then

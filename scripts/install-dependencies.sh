@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Installs every build, test and figure dependency of estgraph from Debian 12 packages.
 # Idempotent: does nothing when all packages are already installed.
+# Usage: scripts/install-dependencies.sh [fuzz]   (fuzz: also clang and its libFuzzer runtime,
+# for scripts/fuzz.sh)
 set -euo pipefail
 PACKAGES=(
   cmake g++ make pkg-config ca-certificates
   libeigen3-dev libboost-dev libyaml-cpp-dev libgeographiclib-dev libsuitesparse-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev gnuplot-nox rtklib
 )
+if [ "${1:-}" = fuzz ]; then PACKAGES+=(clang libclang-rt-14-dev); fi
 missing=()
 for package in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
