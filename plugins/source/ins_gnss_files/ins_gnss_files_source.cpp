@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "estgraph/error.hpp"
+#include "estgraph/navigation/initial_alignment_parameters.hpp"
 #include "estgraph/navigation/earth_model.hpp"
 #include "estgraph/navigation/ins_data_set.hpp"
 #include "estgraph/navigation/rtklib_solution_file.hpp"
@@ -23,16 +24,10 @@ PluginManifest InsGnssFilesSource::manifest() {
       "INS data set, GPST-aligned, with the initial alignment from the data";
   ParameterSchema& s = m.parameters;
   nav::add_imu_recording_parameters(s);
-  s.required("gnss_solution", ParameterType::Path, "", "RTKLIB .pos solution file (lat/lon/height or ECEF)")
+  s.required("gnss_solution", ParameterType::InputFile, "", "RTKLIB .pos solution file (lat/lon/height or ECEF)")
       .vector("gnss_quality", Eigen::VectorXd::Constant(1, 1.0), "",
-              "RTKLIB quality flags Q accepted as fixes (1 fix, 2 float, 5 single, ...)")
-      .vector("lever_arm", Eigen::Vector3d::Zero(), "m", "IMU -> antenna, body axes (forward, right, down)")
-      .optional("static_interval", ParameterType::Vector, "s",
-                "[start, end] of the initial static interval, seconds after the first IMU row; detected when absent")
-      .optional("initial_heading_deg", ParameterType::Real, "deg", "Initial yaw; default: from the GNSS track")
-      .real("heading_baseline", 5.0, "m", "Travel used for the GNSS-track heading", 0.1)
-      .real("alignment_accelerometer_bias_sigma", 0.05, "m/s^2",
-            "Assumed accelerometer bias size: the levelling tilt sigma includes bias/g", 0.0);
+              "RTKLIB quality flags Q accepted as fixes (1 fix, 2 float, 5 single, ...)");
+  nav::add_alignment_parameters(s);
   return m;
 }
 
@@ -45,18 +40,9 @@ InsGnssFilesSource::InsGnssFilesSource(const Parameters& params) : gnss_path_(pa
       params.fail("gnss_quality", "flags are integers 1..7 (RTKLIB Q)");
     quality_.push_back(static_cast<int>(quality(i)));
   }
-  const Eigen::VectorXd lever = params.vector("lever_arm");
-  if (lever.size() != 3 || !lever.allFinite()) params.fail("lever_arm", "must be 3 finite numbers (m)");
-  alignment_.lever_arm = lever;
-  if (params.has("static_interval")) {
-    const Eigen::VectorXd v = params.vector("static_interval");
-    if (v.size() != 2 || !(v(1) > v(0)) || v(0) < 0.0)
-      params.fail("static_interval", "must be [start, end] seconds after the first IMU row, 0 <= start < end");
-    static_interval_relative_ = std::make_pair(v(0), v(1));
-  }
-  if (params.has("initial_heading_deg")) alignment_.heading = params.real("initial_heading_deg") * M_PI / 180.0;
-  alignment_.heading_baseline = params.real("heading_baseline");
-  alignment_.accelerometer_bias_sigma = params.real("alignment_accelerometer_bias_sigma");
+  const nav::AlignmentParameters alignment = nav::alignment_parameters(params);
+  alignment_ = alignment.options;
+  static_interval_relative_ = alignment.static_interval_after_start;
 }
 
 DataSetPtr InsGnssFilesSource::generate(const RunContext& context) {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "estgraph/error.hpp"
+#include "estgraph/navigation/initial_alignment_parameters.hpp"
 #include "estgraph/navigation/earth_model.hpp"
 #include "estgraph/navigation/ins_data_set.hpp"
 #include "estgraph/navigation/rtklib_solution_file.hpp"
@@ -52,22 +53,14 @@ PluginManifest InsGnssRinexSource::manifest() {
   ParameterSchema& s = m.parameters;
   nav::add_imu_recording_parameters(s);
   nav::add_rinex_parameters(s);
-  s.path("reference", "", "RTKLIB .pos solution of the same run (e.g. RTK): series gnss.solution, the reference of "
+  s.input_file("reference", "", "RTKLIB .pos solution of the same run (e.g. RTK): series gnss.solution, the reference of "
                           "sink.position_fixes; empty: none")
       .vector("reference_quality", Eigen::VectorXd::Constant(1, 1.0), "",
               "RTKLIB quality flags Q of the reference fixes used for the alignment (alignment_position: reference)")
       .choice("alignment_position", "spp", {"spp", "reference"},
               "Position fixes of the initial alignment: the data set's own single-point solutions, or the reference")
-      .real("pseudorange_sigma", 5.0, "m", "Pseudorange noise sigma, attribute gnss.pseudorange_sigma", 0.0)
-      .vector("lever_arm", Eigen::Vector3d::Zero(), "m", "IMU -> antenna, body axes (forward, right, down)")
-      .optional("static_interval", ParameterType::Vector, "s",
-                "[start, end] of the initial static interval, seconds after the first IMU row; detected when absent")
-      .real("static_displacement", 0.1, "m",
-            "Antenna movement tolerated while static (detection); raise it for single-point fixes", 0.0)
-      .optional("initial_heading_deg", ParameterType::Real, "deg", "Initial yaw; default: from the GNSS track")
-      .real("heading_baseline", 5.0, "m", "Travel used for the GNSS-track heading", 0.1)
-      .real("alignment_accelerometer_bias_sigma", 0.05, "m/s^2",
-            "Assumed accelerometer bias size: the levelling tilt sigma includes bias/g", 0.0);
+      .real("pseudorange_sigma", 5.0, "m", "Pseudorange noise sigma, attribute gnss.pseudorange_sigma", 0.0);
+  nav::add_alignment_parameters(s);
   return m;
 }
 
@@ -89,19 +82,9 @@ InsGnssRinexSource::InsGnssRinexSource(const Parameters& params)
     params.fail("alignment_position", "'reference' needs the parameter reference (an RTKLIB .pos file)");
   pseudorange_sigma_ = params.real("pseudorange_sigma");
   if (!(pseudorange_sigma_ > 0.0)) params.fail("pseudorange_sigma", "must be > 0 (m)");
-  const Eigen::VectorXd lever = params.vector("lever_arm");
-  if (lever.size() != 3 || !lever.allFinite()) params.fail("lever_arm", "must be 3 finite numbers (m)");
-  alignment_.lever_arm = lever;
-  if (params.has("static_interval")) {
-    const Eigen::VectorXd v = params.vector("static_interval");
-    if (v.size() != 2 || !(v(1) > v(0)) || v(0) < 0.0)
-      params.fail("static_interval", "must be [start, end] seconds after the first IMU row, 0 <= start < end");
-    static_interval_relative_ = std::make_pair(v(0), v(1));
-  }
-  alignment_.static_displacement = params.real("static_displacement");
-  if (params.has("initial_heading_deg")) alignment_.heading = params.real("initial_heading_deg") * M_PI / 180.0;
-  alignment_.heading_baseline = params.real("heading_baseline");
-  alignment_.accelerometer_bias_sigma = params.real("alignment_accelerometer_bias_sigma");
+  const nav::AlignmentParameters alignment = nav::alignment_parameters(params);
+  alignment_ = alignment.options;
+  static_interval_relative_ = alignment.static_interval_after_start;
 }
 
 DataSetPtr InsGnssRinexSource::build() {

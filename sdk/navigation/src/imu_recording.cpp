@@ -28,7 +28,7 @@ std::optional<double> positive(const Parameters& params, const std::string& name
 }  // namespace
 
 void add_imu_recording_parameters(ParameterSchema& s) {
-  s.required("imu", ParameterType::Path, "", "IMU log (delimited text, one sample per row)")
+  s.required("imu", ParameterType::InputFile, "", "IMU log (delimited text, one sample per row)")
       .required("imu_fields", ParameterType::StringList, "",
                 "What each field of a row holds, in order: t, acc_x, acc_y, acc_z, gyro_x, gyro_y, gyro_z, "
                 "or - (ignored)")
@@ -43,7 +43,7 @@ void add_imu_recording_parameters(ParameterSchema& s) {
       .real("imu_time_scale", 1.0, "s", "Seconds per unit of the time field (1e-3 for milliseconds)")
       .real("imu_time_origin", 0.0, "s",
             "Without imu_time_tag: GPST seconds of week added to the scaled time field")
-      .optional("imu_time_tag", ParameterType::Path, "",
+      .optional("imu_time_tag", ParameterType::InputFile, "",
                 "RTKLIB .tag file mapping the log to GPST (first row = start, last row = end of the capture)")
       .real("imu_time_offset", 0.0, "s", "Added to every IMU time last (logging delay)")
       .real("imu_max_gap", 0.1, "s", "Longest allowed step between IMU rows")
