@@ -17,7 +17,10 @@ inline std::atomic<long long> bytes{0};  ///< requested by the allocations count
 }  // namespace allocation_counter
 
 #if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/allocator_interface.h>
+// The sanitizer runtime's hook (compiler-rt sanitizer/allocator_interface.h, which GCC does not
+// ship; libasan exports the function).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 
 namespace allocation_counter {
 inline void count_allocation(const volatile void*, std::size_t size) {
