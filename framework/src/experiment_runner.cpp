@@ -8,6 +8,7 @@
 #include <exception>
 #include <map>
 #include <mutex>
+#include <numeric>
 #include <thread>
 
 #include "estgraph/filter.hpp"
@@ -195,7 +196,7 @@ class Campaign {
   /// run that failed there.
   void take_isolated_outcome(IsolatedRunOutcome& outcome, RunReporter& reporter, Metrics& metrics) const;
   /// Runs per worker process with isolate: enough to amortize fork(), small enough to share
-  /// the runs out among the threads.
+  /// the runs out among the worker processes.
   int isolated_batch() const;
   RunFailure failure_of(int job, const RunError& error) const;
   /// error.txt in the failed run's own folder.
@@ -832,54 +833,47 @@ void Campaign::execute(ExperimentResult& result) {
     return true;
   };
 
-  const int batch = isolated_batch();
   const std::size_t memory_limit =
       options_.max_memory_mib ? static_cast<std::size_t>(*options_.max_memory_mib) << 20 : 0;
-  auto worker = [&] {
-    std::vector<NodeOutput> outputs;  // this thread's (or its worker process's copy), reused from run to run
+  if (options_.isolate) {
+    // One thread forks and watches every worker (isolated_run.hpp): the host has no other
+    // thread at a fork().
+    std::vector<NodeOutput> outputs;  // each worker process's copy, reused from run to run there
     const IsolatedRunBody isolated_body = [this, &outputs](int job, const IsolatedRunChannel& channel,
                                                            RunReporter& reporter, Metrics& metrics) {
       run_job(job, reporter, metrics, outputs, &channel);
     };
-    while (!stop.load() && !cancelled()) {
-      const int first = next.fetch_add(batch);
-      if (first >= jobs_) break;
-      if (!options_.isolate) {
-        if (!finish(first, [&](RunReporter& reporter, Metrics& metrics) { run_job(first, reporter, metrics, outputs); }))
-          break;
-        continue;
-      }
-      std::vector<int> todo;
-      for (int job = first; job < std::min(jobs_, first + batch); ++job) todo.push_back(job);
-      bool go_on = true;
-      while (go_on && !todo.empty() && !stop.load() && !cancelled()) {
-        std::vector<IsolatedRunOutcome> outcomes;
-        try {
-          outcomes = run_isolated(todo, isolated_body, memory_limit, options_.cancel);
-        } catch (...) {  // no worker process: the first run fails with the reason
-          const std::exception_ptr error = std::current_exception();
-          go_on = finish(todo.front(), [&](RunReporter&, Metrics&) { std::rethrow_exception(error); });
-          todo.erase(todo.begin());
-          continue;
-        }
-        if (cancelled()) break;
-        for (IsolatedRunOutcome& outcome : outcomes) {
-          go_on = finish(outcome.job, [&](RunReporter& reporter, Metrics& metrics) {
-            take_isolated_outcome(outcome, reporter, metrics);
-          });
-          if (!go_on) break;
-        }
-        todo.erase(todo.begin(), todo.begin() + static_cast<std::ptrdiff_t>(outcomes.size()));  // the rest: a new worker
-      }
-      if (!go_on) break;
-    }
-  };
-  if (threads_ == 1) {
-    worker();
+    std::vector<int> all_jobs(static_cast<std::size_t>(jobs_));
+    std::iota(all_jobs.begin(), all_jobs.end(), 0);
+    IsolatedPoolCallbacks callbacks;
+    callbacks.keep_starting = [&] { return !stop.load() && !cancelled(); };
+    callbacks.run_ended = [&](IsolatedRunOutcome& outcome) {
+      if (cancelled()) return false;
+      return finish(outcome.job, [&](RunReporter& reporter, Metrics& metrics) {
+        take_isolated_outcome(outcome, reporter, metrics);
+      });
+    };
+    callbacks.start_failed = [&](int job, std::exception_ptr error) {  // no worker process: the run fails with the reason
+      return finish(job, [&](RunReporter&, Metrics&) { std::rethrow_exception(error); });
+    };
+    run_isolated_pool(all_jobs, isolated_batch(), threads_, isolated_body, memory_limit, options_.cancel, callbacks);
   } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads_; ++t) pool.emplace_back(worker);
-    for (std::thread& t : pool) t.join();
+    auto worker = [&] {
+      std::vector<NodeOutput> outputs;  // this thread's, reused from run to run
+      while (!stop.load() && !cancelled()) {
+        const int job = next.fetch_add(1);
+        if (job >= jobs_) break;
+        if (!finish(job, [&](RunReporter& reporter, Metrics& metrics) { run_job(job, reporter, metrics, outputs); }))
+          break;
+      }
+    };
+    if (threads_ == 1) {
+      worker();
+    } else {
+      std::vector<std::thread> pool;
+      for (int t = 0; t < threads_; ++t) pool.emplace_back(worker);
+      for (std::thread& t : pool) t.join();
+    }
   }
   display_ = nullptr;
   for (const auto& [job, reporter] : pending)  // those after a run that did not complete

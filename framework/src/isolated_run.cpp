@@ -1,5 +1,8 @@
 #include "estgraph/framework/isolated_run.hpp"
 
+#include <dirent.h>
+#include <fcntl.h>
+#include <poll.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,7 +13,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <mutex>
+#include <algorithm>
+#include <deque>
+#include <memory>
 
 #include "estgraph/error.hpp"
 #include "estgraph/framework/experiment_runner.hpp"
@@ -197,9 +202,16 @@ void end_worker_at_exit(int status, void*) { _exit(status); }
   _exit(0);
 }
 
-/// Serializes pipe() + fork() + closing the parent's write end, so that no other worker
-/// inherits this worker's write end (which would hold the pipe open after this worker died).
-std::mutex g_fork_mutex;
+/// The threads of this process, from /proc/self/task (1 if it cannot be read: Linux only).
+int thread_count() {
+  DIR* tasks = ::opendir("/proc/self/task");
+  if (tasks == nullptr) return 1;
+  int count = 0;
+  while (const dirent* entry = ::readdir(tasks))
+    if (entry->d_name[0] != '.') ++count;
+  ::closedir(tasks);
+  return std::max(count, 1);
+}
 
 }  // namespace
 
@@ -217,59 +229,148 @@ std::string describe_worker_end(int status) {
   return "ended with wait status " + std::to_string(status);
 }
 
-std::vector<IsolatedRunOutcome> run_isolated(const std::vector<int>& jobs, const IsolatedRunBody& body,
-                                             std::size_t memory_limit_bytes, const std::atomic<bool>* cancel) {
-  if (jobs.empty()) throw Error("run_isolated: no jobs");
+IsolatedWorker::IsolatedWorker(std::vector<int> jobs, const IsolatedRunBody& body, std::size_t memory_limit_bytes,
+                               const std::atomic<bool>* cancel)
+    : jobs_(std::move(jobs)) {
+  if (jobs_.empty()) throw Error("IsolatedWorker: no jobs");
   int fds[2] = {-1, -1};
-  pid_t pid = -1;
-  {
-    std::lock_guard<std::mutex> lock(g_fork_mutex);
-    if (::pipe(fds) != 0) throw Error(std::string("--isolate: cannot create a pipe to a worker: ") + std::strerror(errno));
-    std::fflush(nullptr);  // else the worker's exit() would write the host's buffered output again
-    pid = ::fork();
-    if (pid < 0) {
-      const int error = errno;
-      ::close(fds[0]);
-      ::close(fds[1]);
-      throw Error(std::string("--isolate: cannot start a worker process (fork): ") + std::strerror(error));
-    }
-    if (pid == 0) {
-      ::close(fds[0]);
-      worker_main(fds[1], jobs, body, memory_limit_bytes, cancel);
-    }
+  // Close-on-exec: the worker never execs, but a plugin that spawns a program should not hand
+  // it the host's pipes.
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw Error(std::string("--isolate: cannot create a pipe to a worker: ") + std::strerror(errno));
+  std::fflush(nullptr);  // else the worker's exit() would write the host's buffered output again
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int error = errno;
+    ::close(fds[0]);
     ::close(fds[1]);
+    throw Error(std::string("--isolate: cannot start a worker process (fork): ") + std::strerror(error));
   }
-  std::string data;
+  if (pid == 0) {
+    ::close(fds[0]);
+    worker_main(fds[1], jobs_, body, memory_limit_bytes, cancel);
+  }
+  // Before any other fork, so that no later worker inherits this one's write end (which would
+  // hold the pipe open after this worker died).
+  ::close(fds[1]);
+  pid_ = pid;
+  fd_ = fds[0];
+}
+
+IsolatedWorker::~IsolatedWorker() {
+  if (fd_ >= 0) ::close(fd_);
+  if (pid_ > 0) {
+    ::kill(pid_, SIGKILL);
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+}
+
+bool IsolatedWorker::read_some() {
   char buffer[65536];
   for (;;) {
-    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+    const ssize_t n = ::read(fd_, buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    data.append(buffer, static_cast<std::size_t>(n));
+    if (n <= 0) return false;
+    data_.append(buffer, static_cast<std::size_t>(n));
+    return true;
   }
-  ::close(fds[0]);
+}
+
+std::vector<IsolatedRunOutcome> IsolatedWorker::finish() {
+  ::close(fd_);
+  fd_ = -1;
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
   }
+  pid_ = -1;
   std::vector<IsolatedRunOutcome> outcomes;
-  decode(data, outcomes);  // a frame cut short leaves its run Died
+  decode(data_, outcomes);  // a frame cut short leaves its run Died
+  data_.clear();
   const bool clean_exit = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   if (!outcomes.empty() && outcomes.back().status == IsolatedRunOutcome::Status::Died) {
     outcomes.back().message = describe_worker_end(status);  // the run in flight
-  } else if (!clean_exit && outcomes.size() < jobs.size()) {
-    // Died between runs: blame the next one, so that every call makes progress.
+  } else if (!clean_exit && outcomes.size() < jobs_.size()) {
+    // Died between runs: blame the next one, so that every worker makes progress.
     IsolatedRunOutcome next;
-    next.job = jobs[outcomes.size()];
+    next.job = jobs_[outcomes.size()];
     next.message = describe_worker_end(status);
     outcomes.push_back(std::move(next));
   }
   if (outcomes.empty()) {  // a clean exit before the first run: only when cancelled
     IsolatedRunOutcome first;
-    first.job = jobs.front();
+    first.job = jobs_.front();
     first.message = "worker ended before its first run (cancelled)";
     outcomes.push_back(std::move(first));
   }
   return outcomes;
+}
+
+std::vector<IsolatedRunOutcome> run_isolated(const std::vector<int>& jobs, const IsolatedRunBody& body,
+                                             std::size_t memory_limit_bytes, const std::atomic<bool>* cancel) {
+  IsolatedWorker worker(jobs, body, memory_limit_bytes, cancel);
+  while (worker.read_some()) {
+  }
+  return worker.finish();
+}
+
+void run_isolated_pool(const std::vector<int>& jobs, int batch, int parallel, const IsolatedRunBody& body,
+                       std::size_t memory_limit_bytes, const std::atomic<bool>* cancel,
+                       const IsolatedPoolCallbacks& callbacks) {
+  batch = std::max(batch, 1);
+  parallel = std::max(parallel, 1);
+  if (const int threads = thread_count(); threads > 1)
+    throw Error("--isolate: the host has " + std::to_string(threads) +
+                " threads where it forks its worker processes, and a fork() beside other threads can leave a "
+                "worker blocked on a lock for ever (an estgraph bug: please report it)");
+  std::deque<std::vector<int>> waiting;  // batches not started; a dead worker's rest goes first
+  for (std::size_t first = 0; first < jobs.size(); first += static_cast<std::size_t>(batch))
+    waiting.emplace_back(jobs.begin() + static_cast<std::ptrdiff_t>(first),
+                         jobs.begin() + static_cast<std::ptrdiff_t>(std::min(jobs.size(), first + batch)));
+  std::vector<std::unique_ptr<IsolatedWorker>> running;
+  std::vector<pollfd> polled;
+  bool starting = true;
+  for (;;) {
+    while (starting && !waiting.empty() && running.size() < static_cast<std::size_t>(parallel)) {
+      if (!callbacks.keep_starting()) {
+        starting = false;
+        break;
+      }
+      std::vector<int>& next = waiting.front();
+      try {
+        running.push_back(std::make_unique<IsolatedWorker>(next, body, memory_limit_bytes, cancel));
+        waiting.pop_front();
+      } catch (...) {
+        const int job = next.front();
+        next.erase(next.begin());
+        if (next.empty()) waiting.pop_front();
+        if (!callbacks.start_failed(job, std::current_exception())) starting = false;
+      }
+    }
+    if (running.empty()) return;
+    polled.clear();
+    for (const auto& worker : running) polled.push_back(pollfd{worker->read_fd(), POLLIN, 0});
+    if (::poll(polled.data(), polled.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      throw Error(std::string("--isolate: cannot wait for the worker processes (poll): ") + std::strerror(errno));
+    }
+    for (std::size_t i = polled.size(); i-- > 0;) {
+      if (polled[i].revents == 0) continue;
+      IsolatedWorker& worker = *running[i];
+      if (worker.read_some()) continue;
+      std::vector<IsolatedRunOutcome> outcomes = worker.finish();
+      if (outcomes.size() < worker.jobs().size() && starting)
+        waiting.emplace_front(worker.jobs().begin() + static_cast<std::ptrdiff_t>(outcomes.size()),
+                              worker.jobs().end());
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+      for (IsolatedRunOutcome& outcome : outcomes)
+        if (!callbacks.run_ended(outcome)) {
+          starting = false;
+          break;
+        }
+    }
+  }
 }
 
 }  // namespace estgraph::framework

@@ -460,12 +460,6 @@ TEST(Cli, FailedRunsAreListedLastAndExitThree) {
 }
 
 TEST(Cli, IsolatedCrashesFailTheirRunOnly) {
-#ifdef ESTGRAPH_SANITIZED_BUILD
-  // Under the clang sanitizers this 2-thread --isolate campaign once hung in a forked worker
-  // (fork() beside a second thread; a lock held at fork time); the 1-thread campaign tests in
-  // runner_test.cpp run there. Open in issue 13.
-  GTEST_SKIP() << "forking beside a second thread under the sanitizers: see issue 13";
-#endif
   // Runs 17 and 123 throw, run 60 raises SIGSEGV (faulty_campaign.yaml).
   const CliResult r = estgraph("run faulty_campaign.yaml " + good() + " " + fresh_out("faulty") + " --isolate --threads 2 -q");
   EXPECT_EQ(r.exit_code, 3) << r.output;
@@ -514,7 +508,9 @@ TEST(Cli, MaxMemoryNeedsIsolateAndAPositiveSize) {
   const std::string big = " --runs 2 --isolate --set data.epochs=200000 -q";
   const CliResult tight = estgraph("run toy_chain.yaml " + good() + " " + out("max_memory") + big + " --max-memory 1");
   EXPECT_EQ(tight.exit_code, 1) << tight.output;  // every run failed
-  EXPECT_OUTPUT(tight, "^error: run 0, node 'kf' \\(filter\\.toy_kalman 0\\.3\\.1\\): std::bad_alloc \\(the worker's "
+  // Which node's allocation meets the limit first depends on the heap the worker inherited.
+  EXPECT_OUTPUT(tight, "^error: run 0, node '(data|kf)' \\((source\\.toy_random 1\\.2\\.0|filter\\.toy_kalman 0\\.3\\.1)\\): "
+                       "std::bad_alloc \\(the worker's "
                        "address space is limited to 1 MiB by --max-memory\\) \\(all 2 runs failed\\) \\(");
   const CliResult roomy = estgraph("run toy_chain.yaml " + good() + " " + out("max_memory") + big + " --max-memory 65536");
   EXPECT_EQ(roomy.exit_code, 0) << roomy.output;
