@@ -32,6 +32,11 @@ if(ESTGRAPH_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
+# Relink at install instead of rewriting the RUNPATH in place: for the in-place rewrite CMake
+# pads the build tree's RUNPATH with ':' (an empty entry), and the dynamic loader reads an empty
+# entry as the current directory, so build/bin/estgraph would look for libstdc++ and libc in
+# whatever folder it is started from.
+set(CMAKE_NO_BUILTIN_CHRPATH ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/sdk/cmake /usr/share/cmake/geographiclib)
 
 # Everything a plugin built in this tree needs to find at run time before installation.

@@ -69,6 +69,12 @@ foreach(plugin model_linear_gaussian source_model_simulation filter_kalman smoot
   endif()
 endforeach()
 
+# No empty RUNPATH entry (the current directory) in the build tree's programs and libraries.
+add_test(NAME framework.runpath_has_no_current_directory
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/runpath_check.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/lib
+          ${ESTGRAPH_BUILD_PLUGIN_DIR})
+set_tests_properties(framework.runpath_has_no_current_directory PROPERTIES LABELS framework)
+
 # ---- a plugin built out of tree against the installed SDK --------------------------------
 add_test(NAME framework.out_of_tree_sdk
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_sdk.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND})

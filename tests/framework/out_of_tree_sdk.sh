@@ -35,6 +35,9 @@ ldd "$ESTGRAPH" | grep -Eq "=> $PREFIX(/bin/\.\.)?/lib/libestgraph_framework" ||
 grep -q "$PREFIX/lib/estgraph/plugins/filter_kalman.so" "$WORK/plugins.txt" || { cat "$WORK/plugins.txt"; fail "installed built-in plugins not found"; }
 if grep -q "$BUILD" "$WORK/plugins.txt"; then cat "$WORK/plugins.txt"; fail "the installed host uses the build tree's plugins"; fi
 
+step "no empty RUNPATH entry (the current directory) in the installed files"
+"$(dirname "$0")/runpath_check.sh" "$PREFIX" > "$WORK/runpath.log" || { cat "$WORK/runpath.log"; fail "an installed file searches the current directory for libraries"; }
+
 step "configure, build and install the template against the installed SDK"
 cp -r "$PREFIX/share/estgraph/plugin-template" "$WORK/my-plugin"
 "$CMAKE" -S "$WORK/my-plugin" -B "$WORK/my-plugin-build" -DCMAKE_PREFIX_PATH="$PREFIX" -DCMAKE_BUILD_TYPE=Release \
