@@ -32,15 +32,15 @@ if(ESTGRAPH_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
-# Relink at install instead of rewriting the RUNPATH in place: for the in-place rewrite CMake
-# pads the build tree's RUNPATH with ':' (an empty entry), and the dynamic loader reads an empty
-# entry as the current directory, so build/bin/estgraph would look for libstdc++ and libc in
-# whatever folder it is started from.
-set(CMAKE_NO_BUILTIN_CHRPATH ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/sdk/cmake /usr/share/cmake/geographiclib)
 
 # Everything a plugin built in this tree needs to find at run time before installation.
-set(ESTGRAPH_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins)
+# The build tree has the install tree's layout (bin/, lib/, lib/estgraph/plugins/), so its programs,
+# libraries and plugins are built with their install RUNPATH ($ORIGIN-relative,
+# BUILD_WITH_INSTALL_RPATH). Otherwise CMake pads the build tree's RUNPATH with ':' for the
+# rewrite at install, and the dynamic loader reads the empty entry as the current directory:
+# build/bin/estgraph would look for libstdc++ and libc in whatever folder it is started from.
+set(ESTGRAPH_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/estgraph/plugins)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 

@@ -18,6 +18,10 @@ set_target_properties(estgraph PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
+if(CMAKE_INSTALL_LIBDIR STREQUAL "lib")  # the build tree's layout (top-level CMakeLists.txt)
+  set_target_properties(estgraph_framework estgraph PROPERTIES BUILD_WITH_INSTALL_RPATH ON)
+endif()
+
 install(TARGETS estgraph_framework
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -50,6 +50,13 @@ target_include_directories(estgraph_navigation PUBLIC
 target_link_libraries(estgraph_navigation PUBLIC estgraph_sdk GeographicLib::GeographicLib)
 set_target_properties(estgraph_navigation PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME navigation)
+# The SDK libraries find each other next to themselves; the build tree's lib/ is their install
+# layout, so they get that RUNPATH from the start (no ':'-padded build RUNPATH, whose empty
+# entry the dynamic loader reads as the current directory; top-level CMakeLists.txt).
+set_target_properties(estgraph_sdk estgraph_estimation estgraph_navigation PROPERTIES INSTALL_RPATH "$ORIGIN")
+if(CMAKE_INSTALL_LIBDIR STREQUAL "lib")
+  set_target_properties(estgraph_sdk estgraph_estimation estgraph_navigation PROPERTIES BUILD_WITH_INSTALL_RPATH ON)
+endif()
 
 # ---- installation: a CMake package for out-of-tree plugins -------------------------------
 include(CMakePackageConfigHelpers)

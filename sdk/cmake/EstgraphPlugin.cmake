@@ -21,6 +21,12 @@ function(estgraph_add_plugin target)
     INSTALL_RPATH "$ORIGIN/../.." INSTALL_RPATH_USE_LINK_PATH ON)
   if(DEFINED ESTGRAPH_BUILD_PLUGIN_DIR)
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ESTGRAPH_BUILD_PLUGIN_DIR})
+    # In the estgraph tree, whose build folder has the install layout (lib/estgraph/plugins):
+    # the install RUNPATH from the start, not a ':'-padded one (an empty entry is the current
+    # directory to the dynamic loader).
+    if(NOT ARG_NO_INSTALL)
+      set_target_properties(${target} PROPERTIES BUILD_WITH_INSTALL_RPATH ON)
+    endif()
   endif()
   # Not in a clang sanitizer build: clang links the sanitizer runtime into the executable only,
   # so every instrumented library has undefined __asan_*/__ubsan_* symbols until it is loaded.

@@ -21,3 +21,5 @@ find_package(estgraph CONFIG REQUIRED)
 # plugin_paths) there.
 estgraph_add_plugin(sink_template_counter
   SOURCES src/template_counter_sink.cpp src/plugin_entry.cpp)
+estgraph_add_plugin(model_template_ranges
+  SOURCES src/template_ranges_model.cpp src/ranges_plugin_entry.cpp)

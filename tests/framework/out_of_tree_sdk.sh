@@ -68,6 +68,21 @@ test -f "$WORK/results/runs/run-0003/data_counts.csv" || fail "the plugin's per-
 test -f "$WORK/results/counter_campaign.csv" || fail "the plugin's summarize() output is missing"
 grep -q "$PLUGINS/sink_template_counter.so" "$WORK/results/resolved.yaml" || fail "resolved.yaml does not name the plugin library"
 
+step "the template's model plugin (ranges to anchors from a file) against estgraph's model.range_bearing"
+test -f "$PLUGINS/model_template_ranges.so" || fail "model plugin not installed in $PLUGINS"
+ESTGRAPH_PLUGIN_PATH=$PLUGINS "$ESTGRAPH" run my-plugin/ranges_example.yaml --out ranges --quiet
+RCSV=$WORK/ranges/metrics.csv
+column() { head -1 "$RCSV" | tr ',' '\n' | grep -n -x "$1" | cut -d: -f1; }
+LL=$(awk -F, -v c="$(column metrics.filter.log_likelihood)" 'NR == 2 {print $c}' "$RCSV")
+LL_RB=$(awk -F, -v c="$(column metrics.filter_rb.log_likelihood)" 'NR == 2 {print $c}' "$RCSV")
+NEES=$(awk -F, -v c="$(column metrics.smoother.mean_nees)" 'NR == 2 {print $c}' "$RCSV")
+echo "log-likelihood: template model $LL, model.range_bearing $LL_RB; smoothed mean NEES $NEES"
+# The same filter on the same data through two independently written models: equal to rounding.
+awk -v a="$LL" -v b="$LL_RB" 'BEGIN { d = a - b; if (d < 0) d = -d; s = b < 0 ? -b : b; exit !(a == a && s > 1 && d <= 1e-9 * s) }' \
+  || { cat "$RCSV"; fail "the template model's log-likelihood differs from model.range_bearing's"; }
+# 60 epochs, 4 states: the mean NEES of a consistent smoother is 4 within a few units.
+awk -v n="$NEES" 'BEGIN { exit !(n > 1 && n < 10) }' || { cat "$RCSV"; fail "the smoother's mean NEES is not plausible"; }
+
 step "the same through the graph's plugin_paths"
 sed "s|^nodes:|plugin_paths: [thirdparty/lib/estgraph/plugins]\nnodes:|" my-plugin/example.yaml > "$WORK/with_paths.yaml"
 "$ESTGRAPH" run "$WORK/with_paths.yaml" --out results2 --quiet
