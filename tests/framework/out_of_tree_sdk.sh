@@ -75,11 +75,15 @@ RCSV=$WORK/ranges/metrics.csv
 column() { head -1 "$RCSV" | tr ',' '\n' | grep -n -x "$1" | cut -d: -f1; }
 LL=$(awk -F, -v c="$(column metrics.filter.log_likelihood)" 'NR == 2 {print $c}' "$RCSV")
 LL_RB=$(awk -F, -v c="$(column metrics.filter_rb.log_likelihood)" 'NR == 2 {print $c}' "$RCSV")
+LL_SIDE=$(awk -F, -v c="$(column metrics.filter_side.log_likelihood)" 'NR == 2 {print $c}' "$RCSV")
 NEES=$(awk -F, -v c="$(column metrics.smoother.mean_nees)" 'NR == 2 {print $c}' "$RCSV")
-echo "log-likelihood: template model $LL, model.range_bearing $LL_RB; smoothed mean NEES $NEES"
+echo "log-likelihood: template model $LL, model.range_bearing $LL_RB, template model with side data $LL_SIDE; smoothed mean NEES $NEES"
 # The same filter on the same data through two independently written models: equal to rounding.
 awk -v a="$LL" -v b="$LL_RB" 'BEGIN { d = a - b; if (d < 0) d = -d; s = b < 0 ? -b : b; exit !(a == a && s > 1 && d <= 1e-9 * s) }' \
   || { cat "$RCSV"; fail "the template model's log-likelihood differs from model.range_bearing's"; }
+# The anchors joined to each range from a table file (side_data) instead of the parameter.
+awk -v a="$LL_SIDE" -v b="$LL" 'BEGIN { exit !(a == b) }' \
+  || { cat "$RCSV"; fail "the template model with anchors as side data differs from the one with the anchors parameter"; }
 # 60 epochs, 4 states: the mean NEES of a consistent smoother is 4 within a few units.
 awk -v n="$NEES" 'BEGIN { exit !(n > 1 && n < 10) }' || { cat "$RCSV"; fail "the smoother's mean NEES is not plausible"; }
 

@@ -1,2 +1,2 @@
 estgraph_add_plugin(source_csv_measurements
-  SOURCES csv_measurements_source.cpp plugin_entry.cpp)
+  SOURCES csv_measurements_source.cpp side_data_join.cpp plugin_entry.cpp)

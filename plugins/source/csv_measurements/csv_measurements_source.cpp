@@ -1,4 +1,5 @@
 #include "csv_measurements_source.hpp"
+#include "side_data_join.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -254,7 +255,15 @@ PluginManifest CsvMeasurementsSource::manifest() {
       .real("initial_time", std::nan(""), "s",
             "t_0 before the first row (every row is then a measurement epoch); default: the "
             "first row is epoch 0 (the prior time) and carries no measurement")
-      .string("time_scale", "s", "Name of the time scale, e.g. \"GPST seconds of week\"");
+      .string("time_scale", "s", "Name of the time scale, e.g. \"GPST seconds of week\"")
+      .matrix("side_data", Eigen::MatrixXd(0, 0), "",
+              "Per-measurement side data from another file, e.g. { file: sats.csv, header_lines: 1 }: "
+              "one row per id (or per time and id); its other columns are appended to each "
+              "measurement's auxiliary data (docs/side_data.md)")
+      .string_list("side_data_columns", {},
+                   "Names of side_data's columns; 'id' (required) is matched with the measurement id, "
+                   "'time' (optional) with the epoch time")
+      .real("side_data_time_tolerance", 1e-6, "s", "Largest |side_data time - epoch time| that matches", 0.0);
   return m;
 }
 
@@ -296,6 +305,30 @@ CsvMeasurementsSource::CsvMeasurementsSource(const Parameters& params) : node_(p
                 "cannot be combined with truth_columns: the truth at t_0 comes from the first "
                 "row, which is then epoch 0 (remove initial_time)");
   time_scale_ = params.string("time_scale");
+
+  const Eigen::MatrixXd side = params.matrix("side_data");
+  const std::vector<std::string> side_columns = params.string_list("side_data_columns");
+  if (side.size() == 0) {
+    if (!side_columns.empty()) params.fail("side_data_columns", "is given, but side_data is not");
+  } else {
+    if (side_columns.empty())
+      params.fail("side_data_columns", "must name side_data's " + std::to_string(side.cols()) +
+                                           " columns (with 'id', and 'time' to match epoch times)");
+    if (static_cast<Eigen::Index>(side_columns.size()) != side.cols())
+      params.fail("side_data_columns", "names " + std::to_string(side_columns.size()) + " columns, but side_data has " +
+                                           std::to_string(side.cols()));
+    if (std::set<std::string>(side_columns.begin(), side_columns.end()).size() != side_columns.size())
+      params.fail("side_data_columns", "names a column twice");
+    if (std::find(side_columns.begin(), side_columns.end(), "id") == side_columns.end())
+      params.fail("side_data_columns", "has no 'id' column (the measurement id each row belongs to)");
+    SideDataTable table;
+    table.label = "side_data";
+    table.rows = side;
+    table.columns = side_columns;
+    if (std::find(side_columns.begin(), side_columns.end(), "time") != side_columns.end()) table.time_column = "time";
+    table.time_tolerance = params.real("side_data_time_tolerance");
+    side_data_ = std::move(table);
+  }
 }
 
 void CsvMeasurementsSource::check_inputs() const {
@@ -477,6 +510,13 @@ DataSetPtr CsvMeasurementsSource::read() const {
   }
   if (has_initial_time_) data->initial_time = initial_time_;
   if (!truth_index.empty()) data->true_states = std::move(truth);
+  Value::List auxiliary_names;
+  for (const auto& name : auxiliary_columns_) auxiliary_names.push_back(Value::string(name));
+  if (side_data_) {
+    join_side_data(*data, *side_data_);
+    for (const auto& name : side_data_value_columns(*side_data_)) auxiliary_names.push_back(Value::string(name));
+  }
+  if (!auxiliary_names.empty()) data->attributes["auxiliary_columns"] = Value::list(auxiliary_names);
   return data;
 }
 

@@ -18,6 +18,10 @@
 /// columns then need a first row at t_0 and are refused. Times must increase from epoch to
 /// epoch. Lines starting with '#' and blank lines are ignored.
 ///
+/// Side data from a second file (`side_data`, docs/side_data.md): rows matched to each
+/// measurement by id, or by time and id, their other columns appended to the measurement's
+/// auxiliary data (after auxiliary_columns), in both layouts.
+///
 /// Every error names file:line:column and what was expected. The file is read once per
 /// campaign: the host keeps this object for every run (same_data_every_run()), which share the
 /// parsed data set.
@@ -27,11 +31,13 @@
 
 #include <cstddef>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "estgraph/plugin.hpp"
 #include "estgraph/source.hpp"
+#include "side_data_join.hpp"
 
 namespace estgraph::plugins {
 
@@ -66,6 +72,7 @@ class CsvMeasurementsSource final : public Source {
   bool has_initial_time_ = false;
   double initial_time_ = 0.0;
   std::string time_scale_;
+  std::optional<SideDataTable> side_data_;
 
   std::mutex mutex_;
   DataSetPtr cached_;

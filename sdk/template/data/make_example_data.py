@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the template's example data (data/anchors.csv, data/ranges.csv): a 2-D
+"""Writes the template's example data (data/anchors.csv, data/anchor_table.csv, data/ranges.csv): a 2-D
 constant-velocity target (q = 0.1 m^2/s^3, dt = 1 s, 60 epochs) ranged from 4 anchors with
 sigma = 1 m; about one range in six is missing (an empty cell). Standard library only, fixed
 seed, so the files are reproducible: python3 data/make_example_data.py"""
@@ -13,6 +13,10 @@ with open("data/anchors.csv", "w") as f:
     f.write("# anchor positions a_x, a_y [m]; row k is anchor k (the id of its ranges)\n")
     for a in anchors:
         f.write(f"{a[0]:.1f}, {a[1]:.1f}\n")
+with open("data/anchor_table.csv", "w") as f:  # the same anchors as a table keyed by id
+    f.write("id,a_x,a_y\n")
+    for k, a in enumerate(reversed(anchors)):
+        f.write(f"{len(anchors) - 1 - k},{a[0]:.1f},{a[1]:.1f}\n")
 x = [0.0, 0.0, 1.0, 0.5]
 # Exact discretization of white-noise acceleration: per axis [[dt^3/3, dt^2/2], [dt^2/2, dt]] q.
 l11 = math.sqrt(q * dt**3 / 3)

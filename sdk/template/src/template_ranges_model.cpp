@@ -48,6 +48,7 @@ void TemplateRangesModel::bind(estgraph::DataSetPtr data) {
   A_.clear();
   Q_.clear();
   R_by_size_.clear();
+  anchors_from_side_data_ = data->epoch_count() > 0 && data->epoch(1).auxiliary.cols() == 2;
   double previous_time = data->initial_time;
   for (int t = 1; t <= data->epoch_count(); ++t) {
     const estgraph::MeasurementEpoch& epoch = data->epoch(t);
@@ -55,11 +56,14 @@ void TemplateRangesModel::bind(estgraph::DataSetPtr data) {
     previous_time = epoch.time;
     if (!(dt > 0.0))
       throw estgraph::DataError(label() + ": epoch " + std::to_string(t) + " does not follow the previous one in time");
-    if (epoch.ids.size() != static_cast<std::size_t>(epoch.y.size()))
+    if (anchors_from_side_data_ && (epoch.auxiliary.cols() != 2 || epoch.auxiliary.rows() != epoch.y.size()))
+      throw estgraph::DataError(label() + ": epoch " + std::to_string(t) +
+                                " lacks the side data [a_x, a_y] of its ranges that epoch 1 has");
+    if (!anchors_from_side_data_ && epoch.ids.size() != static_cast<std::size_t>(epoch.y.size()))
       throw estgraph::DataError(label() + ": epoch " + std::to_string(t) +
                                 " has no anchor id for its ranges (give the CSV source an id column: layout: long)");
     for (int id : epoch.ids)
-      if (id < 0 || id >= anchors_.rows())
+      if (!anchors_from_side_data_ && (id < 0 || id >= anchors_.rows()))
         throw estgraph::DataError(label() + ": epoch " + std::to_string(t) + " has a range to anchor " +
                                   std::to_string(id) + ", but 'anchors' has " + std::to_string(anchors_.rows()) +
                                   " rows (ids 0.." + std::to_string(anchors_.rows() - 1) + ")");
@@ -103,12 +107,13 @@ const Eigen::VectorXd& TemplateRangesModel::measurement(int t) const { return da
 
 void TemplateRangesModel::measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& x,
                                   Eigen::Ref<Eigen::MatrixXd> y) const {
-  const std::vector<int>& anchor_of_row = data_epoch(t, "measure").ids;
-  for (Eigen::Index column = 0; column < x.cols(); ++column)
-    for (std::size_t row = 0; row < anchor_of_row.size(); ++row) {
-      const int k = anchor_of_row[row];
-      y(static_cast<Eigen::Index>(row), column) = std::hypot(x(0, column) - anchors_(k, 0), x(1, column) - anchors_(k, 1));
-    }
+  const estgraph::MeasurementEpoch& epoch = data_epoch(t, "measure");
+  for (Eigen::Index row = 0; row < epoch.y.size(); ++row) {
+    const auto anchor = anchors_from_side_data_ ? epoch.auxiliary.row(row)
+                                                : anchors_.row(epoch.ids[static_cast<std::size_t>(row)]);
+    for (Eigen::Index column = 0; column < x.cols(); ++column)
+      y(row, column) = std::hypot(x(0, column) - anchor(0), x(1, column) - anchor(1));
+  }
 }
 
 const Eigen::MatrixXd& TemplateRangesModel::measurement_noise(int t) const {

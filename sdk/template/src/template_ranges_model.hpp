@@ -11,8 +11,11 @@
 /// What it shows of the SDK: estgraph::DataBoundModel keeps the data set and supplies data(),
 /// epoch_count(), epoch_time() and the epoch check; the anchors are a matrix parameter the
 /// graph may give inline or as `{ file: anchors.csv }` (the host reads and checks the file);
-/// which anchor a range belongs to is the measurement's side data (MeasurementEpoch::ids, from
-/// the CSV's id column), so m_t may change from epoch to epoch.
+/// which anchor a range belongs to is the measurement's id (MeasurementEpoch::ids, from the
+/// CSV's column or id column), so m_t may change from epoch to epoch. Or the anchor position
+/// comes with each measurement as side data, MeasurementEpoch::auxiliary = [a_x, a_y] (e.g.
+/// joined from another file by source.csv_measurements' side_data, docs/side_data.md); the
+/// model then uses that instead of the anchors parameter.
 
 #include <estgraph/data_bound_model.hpp>
 #include <estgraph/plugin.hpp>
@@ -54,6 +57,7 @@ class TemplateRangesModel final : public estgraph::DataBoundModel, public estgra
   // Precomputed in bind() so that the per-epoch calls allocate nothing.
   std::vector<Eigen::MatrixXd> A_, Q_;        ///< per epoch 1..T at t − 1
   std::map<int, Eigen::MatrixXd> R_by_size_;  ///< σ² I for each m_t seen
+  bool anchors_from_side_data_ = false;       ///< auxiliary = [a_x, a_y] per measurement
 };
 
 }  // namespace estgraph_template
