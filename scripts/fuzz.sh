@@ -13,7 +13,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${ESTGRAPH_FUZZ_BUILD:-$here/build-sanitize}
-targets=(graph set rinex_observation rinex_navigation rtklib_pos csv_measurements scenario)
+targets=(graph set rinex_observation rinex_navigation rtklib_pos csv_measurements scenario matrix_text_file elf_exports)
 if [ $# -lt 2 ]; then
   echo "usage: $0 TARGET|all SECONDS [libFuzzer options...]; targets: ${targets[*]}" >&2
   exit 2

@@ -8,7 +8,8 @@
 #    parsers with coverage instrumentation, see CMakeLists.txt and scripts/fuzz.sh) each one is
 #    also a libFuzzer executable fuzz_<target>. The sanitizer suite's folder build-sanitize/ is such a build: one
 #    instrumented build serves the sanitizer suite and the fuzzers.
-set(FUZZ_TARGETS graph set rinex_observation rinex_navigation rtklib_pos csv_measurements scenario)
+set(FUZZ_TARGETS graph set rinex_observation rinex_navigation rtklib_pos csv_measurements scenario matrix_text_file
+    elf_exports)
 set(FUZZ_REGRESSIONS ${PROJECT_SOURCE_DIR}/tests/data/fuzz-regressions)
 
 # The graph and --set targets validate against the framework tests' toy plugins; a fuzz-only
@@ -40,6 +41,8 @@ function(estgraph_fuzz_link target name)
     target_link_libraries(${target} PRIVATE estgraph_framework)
     target_compile_definitions(${target} PRIVATE ESTGRAPH_FUZZ_PLUGIN_DIR="${FUZZ_PLUGIN_DIR}")
     add_dependencies(${target} ${FUZZ_PLUGIN_TARGETS})
+  elseif(name STREQUAL "matrix_text_file" OR name STREQUAL "elf_exports")
+    target_link_libraries(${target} PRIVATE estgraph_framework)
   elseif(name STREQUAL "csv_measurements")
     target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements/csv_measurements_source.cpp
                                      ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements/side_data_join.cpp)

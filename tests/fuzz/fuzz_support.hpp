@@ -20,13 +20,22 @@ inline std::string text_of(const std::uint8_t* data, std::size_t size) {
   return std::string(reinterpret_cast<const char*>(data), size);
 }
 
-/// Writes `text` to <TMPDIR>/estgraph-fuzz-<pid>/<name> and returns that path.
+/// <TMPDIR>/estgraph-fuzz-<pid>: this process's input files, removed at exit.
+inline std::filesystem::path folder_of_this_process() {
+  const char* tmp = std::getenv("TMPDIR");
+  return std::filesystem::path(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") /
+         ("estgraph-fuzz-" + std::to_string(::getpid()));
+}
+
+/// Writes `text` to folder_of_this_process()/<name> and returns that path.
 inline std::filesystem::path input_file(const std::string& name, const std::string& text) {
   static const std::filesystem::path folder = [] {
-    const char* tmp = std::getenv("TMPDIR");
-    std::filesystem::path f = std::filesystem::path(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") /
-                              ("estgraph-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::path f = folder_of_this_process();
     std::filesystem::create_directories(f);
+    std::atexit([] {  // libFuzzer and the replayer both end through exit()
+      std::error_code ignored;
+      std::filesystem::remove_all(folder_of_this_process(), ignored);
+    });
     return f;
   }();
   const std::filesystem::path path = folder / name;
