@@ -48,6 +48,7 @@ endfunction()
 estgraph_framework_test(test_framework_units units_test.cpp)
 estgraph_framework_test(test_framework_plugins plugin_loading_test.cpp)
 estgraph_framework_test(test_framework_runner runner_test.cpp)
+estgraph_framework_test(test_framework_isolated_run isolated_run_test.cpp)
 estgraph_framework_test(test_framework_cli cli_test.cpp)
 estgraph_framework_test(test_framework_results_folder results_folder_safety_test.cpp)
 estgraph_framework_test(test_framework_input_limits input_limits_test.cpp)
@@ -67,6 +68,12 @@ foreach(plugin model_linear_gaussian source_model_simulation filter_kalman smoot
     add_dependencies(test_framework_cli ${plugin})
   endif()
 endforeach()
+
+# No empty RUNPATH entry (the current directory) in the build tree's programs and libraries.
+add_test(NAME framework.runpath_has_no_current_directory
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/runpath_check.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/lib
+          ${ESTGRAPH_BUILD_PLUGIN_DIR})
+set_tests_properties(framework.runpath_has_no_current_directory PROPERTIES LABELS framework)
 
 # ---- a plugin built out of tree against the installed SDK --------------------------------
 add_test(NAME framework.out_of_tree_sdk

@@ -35,6 +35,9 @@ ldd "$ESTGRAPH" | grep -Eq "=> $PREFIX(/bin/\.\.)?/lib/libestgraph_framework" ||
 grep -q "$PREFIX/lib/estgraph/plugins/filter_kalman.so" "$WORK/plugins.txt" || { cat "$WORK/plugins.txt"; fail "installed built-in plugins not found"; }
 if grep -q "$BUILD" "$WORK/plugins.txt"; then cat "$WORK/plugins.txt"; fail "the installed host uses the build tree's plugins"; fi
 
+step "no empty RUNPATH entry (the current directory) in the installed files"
+"$(dirname "$0")/runpath_check.sh" "$PREFIX" > "$WORK/runpath.log" || { cat "$WORK/runpath.log"; fail "an installed file searches the current directory for libraries"; }
+
 step "configure, build and install the template against the installed SDK"
 cp -r "$PREFIX/share/estgraph/plugin-template" "$WORK/my-plugin"
 "$CMAKE" -S "$WORK/my-plugin" -B "$WORK/my-plugin-build" -DCMAKE_PREFIX_PATH="$PREFIX" -DCMAKE_BUILD_TYPE=Release \
@@ -64,6 +67,25 @@ test "$ROWS" -eq 4 || { cat "$CSV"; fail "expected 4 runs with 40 epochs and 20 
 test -f "$WORK/results/runs/run-0003/data_counts.csv" || fail "the plugin's per-run file is missing"
 test -f "$WORK/results/counter_campaign.csv" || fail "the plugin's summarize() output is missing"
 grep -q "$PLUGINS/sink_template_counter.so" "$WORK/results/resolved.yaml" || fail "resolved.yaml does not name the plugin library"
+
+step "the template's model plugin (ranges to anchors from a file) against estgraph's model.range_bearing"
+test -f "$PLUGINS/model_template_ranges.so" || fail "model plugin not installed in $PLUGINS"
+ESTGRAPH_PLUGIN_PATH=$PLUGINS "$ESTGRAPH" run my-plugin/ranges_example.yaml --out ranges --quiet
+RCSV=$WORK/ranges/metrics.csv
+column() { head -1 "$RCSV" | tr ',' '\n' | grep -n -x "$1" | cut -d: -f1; }
+LL=$(awk -F, -v c="$(column metrics.filter.log_likelihood)" 'NR == 2 {print $c}' "$RCSV")
+LL_RB=$(awk -F, -v c="$(column metrics.filter_rb.log_likelihood)" 'NR == 2 {print $c}' "$RCSV")
+LL_SIDE=$(awk -F, -v c="$(column metrics.filter_side.log_likelihood)" 'NR == 2 {print $c}' "$RCSV")
+NEES=$(awk -F, -v c="$(column metrics.smoother.mean_nees)" 'NR == 2 {print $c}' "$RCSV")
+echo "log-likelihood: template model $LL, model.range_bearing $LL_RB, template model with side data $LL_SIDE; smoothed mean NEES $NEES"
+# The same filter on the same data through two independently written models: equal to rounding.
+awk -v a="$LL" -v b="$LL_RB" 'BEGIN { d = a - b; if (d < 0) d = -d; s = b < 0 ? -b : b; exit !(a == a && s > 1 && d <= 1e-9 * s) }' \
+  || { cat "$RCSV"; fail "the template model's log-likelihood differs from model.range_bearing's"; }
+# The anchors joined to each range from a table file (side_data) instead of the parameter.
+awk -v a="$LL_SIDE" -v b="$LL" 'BEGIN { exit !(a == b) }' \
+  || { cat "$RCSV"; fail "the template model with anchors as side data differs from the one with the anchors parameter"; }
+# 60 epochs, 4 states: the mean NEES of a consistent smoother is 4 within a few units.
+awk -v n="$NEES" 'BEGIN { exit !(n > 1 && n < 10) }' || { cat "$RCSV"; fail "the smoother's mean NEES is not plausible"; }
 
 step "the same through the graph's plugin_paths"
 sed "s|^nodes:|plugin_paths: [thirdparty/lib/estgraph/plugins]\nnodes:|" my-plugin/example.yaml > "$WORK/with_paths.yaml"
