@@ -25,9 +25,9 @@
 #include "estgraph/filter.hpp"
 #include "estgraph/framework/experiment_runner.hpp"
 #include "estgraph/model.hpp"
-#include "estgraph/random.hpp"
 #include "estgraph/smoother.hpp"
 #include "estgraph/source.hpp"
+#include "../common/range_bearing_track.hpp"
 
 namespace fs = std::filesystem;
 namespace fw = estgraph::framework;
@@ -36,51 +36,15 @@ namespace {
 
 constexpr int kRuns = 100;
 
-/// A nearly constant-velocity target seen by a range-bearing sensor at the origin (the
-/// noise levels of configs/examples/range_bearing_csv.yaml); epoch 0 carries only the truth.
-void write_track(const fs::path& file, int epochs) {
-  estgraph::Random random(424242);
-  std::ofstream out(file);
-  out.precision(17);
-  out << "time,range,bearing,px,py,vx,vy\n";
-  double px = 1000, py = 1000, vx = 10, vy = -5;
-  for (int t = 0; t <= epochs; ++t) {
-    if (t > 0) {
-      vx += 0.3 * random.normal();
-      vy += 0.3 * random.normal();
-      px += vx;
-      py += vy;
-      out << t << "," << std::hypot(px, py) + 5.0 * random.normal() << ","
-          << std::atan2(py, px) + 0.005 * random.normal();
-    } else {
-      out << t << ",,";
-    }
-    out << "," << px << "," << py << "," << vx << "," << vy << "\n";
-  }
-}
-
 fs::path write_graph(const fs::path& folder, int epochs, bool sink) {
   fs::create_directories(folder);
-  write_track(folder / "track.csv", epochs);
+  bench::write_range_bearing_track(folder / "track.csv", epochs);
   const fs::path graph = folder / "campaign.yaml";
   std::ofstream(graph) << R"(estgraph: 1
 name: bench_campaign
 nodes:
-  data:
-    plugin: source.csv_measurements
-    params: { path: track.csv, measurement_columns: [range, bearing], truth_columns: [px, py, vx, vy] }
-  model:
-    plugin: model.range_bearing
-    params:
-      sensor_positions: [[0, 0]]
-      range_sigma: 5.0
-      bearing_sigma: 0.005
-      acceleration_psd: 0.1
-      initial_mean: [1000, 1000, 10, -5]
-      initial_covariance: [100, 100, 10, 10]
-  filter:   { plugin: filter.ukf }
-  smoother: { plugin: smoother.urts }
-)" << (sink ? R"(  metrics:  { plugin: sink.summary_metrics }
+)" << bench::range_bearing_graph_nodes()
+                      << (sink ? R"(  metrics:  { plugin: sink.summary_metrics }
 edges:
   - data -> model -> filter -> smoother -> metrics
   - filter -> metrics
