@@ -81,10 +81,10 @@ inline estgraph::RunContext context(estgraph::Reporter& reporter, const std::str
   return c;
 }
 
-/// max over epochs t >= first of ‖a_t − b_t‖_max / ‖b_t‖_max (per-epoch relative).
-template <typename Matrix>
-double relative_difference(const std::vector<Matrix>& a, const std::vector<Matrix>& b,
-                           size_t first = 0) {
+/// max over epochs t >= first of ‖a_t − b_t‖_max / ‖b_t‖_max (per-epoch relative); a, b:
+/// std::vector of Eigen vectors/matrices or estgraph::EpochArray (result fields).
+template <typename SeriesA, typename SeriesB>
+double relative_difference(const SeriesA& a, const SeriesB& b, size_t first = 0) {
   double worst = 0.0;
   if (a.size() != b.size()) return INFINITY;
   for (size_t t = first; t < a.size(); ++t) {
@@ -98,8 +98,8 @@ double relative_difference(const std::vector<Matrix>& a, const std::vector<Matri
 
 /// max_t ‖a_t − b_t‖_max / max_t ‖b_t‖_max (relative to the largest entry of the series): for
 /// quantities that pass near zero at some epochs, such as innovations.
-template <typename Matrix>
-double relative_to_series(const std::vector<Matrix>& a, const std::vector<Matrix>& b) {
+template <typename SeriesA, typename SeriesB>
+double relative_to_series(const SeriesA& a, const SeriesB& b) {
   if (a.size() != b.size()) return INFINITY;
   double worst = 0.0, scale = 1e-300;
   for (size_t t = 0; t < a.size(); ++t) {

@@ -176,8 +176,11 @@ TEST_F(LinearAgreement, UnscentedSmootherMatchesRts) {
           relative_difference(urts.smoothed_covariance, rts_.smoothed_covariance);
       const double lag_one =
           relative_difference(urts.lag_one_covariance, rts_.lag_one_covariance, 1);
-      std::vector<Eigen::MatrixXd> gain_urts(urts.gain.begin(), urts.gain.end() - 1);
-      std::vector<Eigen::MatrixXd> gain_rts(rts_.gain.begin(), rts_.gain.end() - 1);
+      std::vector<Eigen::MatrixXd> gain_urts, gain_rts;  // J_t, t = 0..T-1
+      for (std::size_t t = 0; t + 1 < urts.gain.size(); ++t) {
+        gain_urts.emplace_back(urts.gain[t]);
+        gain_rts.emplace_back(rts_.gain[t]);
+      }
       const double gain = relative_difference(gain_urts, gain_rts);
       std::printf("  %-34s linear_prediction %-3s  mean %.1e  P %.1e  P_t,t-1 %.1e  J %.1e\n",
                   c.label, prediction, mean, covariance, lag_one, gain);
@@ -220,8 +223,8 @@ TEST_F(LinearAgreement, PerEpochLogLikelihoodTermsAreTheGaussianDensitiesOfTheIn
     EXPECT_EQ(r->epoch_log_likelihood[0], 0.0);
     double sum = 0.0, worst = 0.0;
     for (int t = 1; t <= r->epoch_count(); ++t) {
-      const Eigen::VectorXd& e = r->innovation[static_cast<std::size_t>(t)];
-      const Eigen::MatrixXd& S = r->innovation_covariance[static_cast<std::size_t>(t)];
+      const auto e = r->innovation[static_cast<std::size_t>(t)];
+      const auto S = r->innovation_covariance[static_cast<std::size_t>(t)];
       double expected = 0.0;
       if (e.size() > 0) {
         const Eigen::LLT<Eigen::MatrixXd> llt(S);

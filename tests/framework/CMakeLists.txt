@@ -72,3 +72,9 @@ endforeach()
 add_test(NAME framework.out_of_tree_sdk
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_sdk.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND})
 set_tests_properties(framework.out_of_tree_sdk PROPERTIES LABELS framework TIMEOUT 300)
+
+# Peak memory of a whole `estgraph run` per epoch (issue 12), on the shipped plugins.
+estgraph_framework_test(test_end_to_end_memory end_to_end_memory_test.cpp)
+foreach(plugin source_csv_measurements model_range_bearing filter_ukf smoother_urts sink_summary_metrics)
+  add_dependencies(test_end_to_end_memory ${plugin})
+endforeach()

@@ -147,7 +147,7 @@ std::vector<std::string> expected_header(int n, int m, bool ids, bool states) {
 /// Every entry of a (T+1) x n x n dataset against the per-epoch matrices, and the CSV cells
 /// (upper triangle or all entries) against both. Entries before `first` are NaN / empty.
 void expect_matrices(const Hdf5File& h5, const std::string& dataset, const Csv& csv, const std::string& column,
-                     const std::vector<Eigen::MatrixXd>& memory, bool upper_only, int first = 0) {
+                     const estgraph::EpochMatrices& memory, bool upper_only, int first = 0) {
   const auto a = h5.reals(dataset);
   const std::size_t epochs = memory.size();
   const std::size_t n = static_cast<std::size_t>(memory[epochs - 1].rows());
@@ -169,7 +169,7 @@ void expect_matrices(const Hdf5File& h5, const std::string& dataset, const Csv& 
 }
 
 void expect_vectors(const Hdf5File& h5, const std::string& dataset, const Csv& csv, const std::string& column,
-                    const std::vector<Eigen::VectorXd>& memory) {
+                    const estgraph::EpochVectors& memory) {
   const auto a = h5.reals(dataset);
   const std::size_t epochs = memory.size(), n = kStates.size();
   ASSERT_EQ(a.dims, (std::vector<hsize_t>{epochs, n})) << dataset;
@@ -525,7 +525,8 @@ edges:
 
   // A filter result breaking its size contract.
   Direct broken(dir);
-  broken.filter.cross_covariance[1].resize(0, 0);
+  const auto one_but_epoch_1 = [](std::size_t t) { return t == 1 ? 0 : 1; };
+  broken.filter.cross_covariance.resize_each(broken.filter.cross_covariance.size(), one_but_epoch_1, one_but_epoch_1);
   EXPECT_EQ(message_of<estgraph::DataError>([&] { broken.consume({}); }),
             "cross_covariance[1] is 0 x 0, expected n x n = 1 x 1");
 

@@ -121,9 +121,9 @@ inline reference::LinearGaussianProblem reference_problem(const estgraph::DataSe
 }
 
 /// max_t ‖a_t − b_t‖_∞ / max_t ‖b_t‖_∞ over all epochs.
-template <typename Matrix>
-double relative_difference(const std::vector<Matrix>& a, const std::vector<Matrix>& b,
-                           size_t first = 0) {
+/// a, b: std::vector of Eigen vectors/matrices or an estgraph::EpochArray (result fields).
+template <typename SeriesA, typename SeriesB>
+double relative_difference(const SeriesA& a, const SeriesB& b, size_t first = 0) {
   double difference = 0.0, scale = 0.0;
   for (size_t t = first; t < b.size(); ++t) {
     difference = std::max(difference, (a[t] - b[t]).cwiseAbs().maxCoeff());

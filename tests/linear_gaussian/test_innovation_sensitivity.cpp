@@ -426,7 +426,7 @@ TEST(InnovationSensitivity, RecordingIsOffByDefaultAndChangesNothingElse) {
       EXPECT_EQ(on.filtered_mean[t], off.filtered_mean[t]);
       EXPECT_EQ(on.filtered_covariance[t], off.filtered_covariance[t]);
       EXPECT_EQ(on.innovation[t], off.innovation[t]);
-      const Eigen::MatrixXd& P_xy = on.measurement_cross_covariance[t];
+      const auto P_xy = on.measurement_cross_covariance[t];
       const int m = t == 0 ? 0 : problem.model->measurement_dimension(static_cast<int>(t));
       ASSERT_EQ(P_xy.rows(), problem.model->state_dimension());
       ASSERT_EQ(P_xy.cols(), m);
@@ -491,7 +491,9 @@ TEST(InnovationSensitivity, Errors) {
   std::printf("wrong epochs: %s\n", epochs.c_str());
   EXPECT_NE(epochs.find("epochs"), std::string::npos) << epochs;
   broken = recorded;
-  broken.measurement_cross_covariance[7].resize(4, 2);
+  broken.measurement_cross_covariance.resize_each(
+      broken.measurement_cross_covariance.size(), [](std::size_t) { return 4; },
+      [&](std::size_t t) { return t == 7 ? 2 : recorded.measurement_cross_covariance[t].cols(); });
   const std::string shape = message_of<estgraph::ConfigError>([&] { s.compute(*problem.model, broken); });
   std::printf("wrong P_xy shape: %s\n", shape.c_str());
   EXPECT_NE(shape.find("at epoch 7 the measurement cross-covariance P_xy,t is 4 x 2, expected 4 x 3"),

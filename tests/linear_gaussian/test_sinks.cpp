@@ -107,7 +107,7 @@ TEST(Sinks, EstimatesCsvAndSummaryMetricsMatchDirectComputations) {
       if (m == 0) {
         EXPECT_EQ(row[15], "nan");
       } else {
-        const Eigen::VectorXd& r = e.filter.innovation[t];
+        const auto r = e.filter.innovation[t];
         const double nis = r.dot(e.filter.innovation_covariance[t].inverse() * r);
         EXPECT_NEAR(std::stod(row[15]), nis, 1e-10 * nis);
       }
@@ -150,7 +150,7 @@ TEST(Sinks, EstimatesCsvAndSummaryMetricsMatchDirectComputations) {
   double nis = 0.0;
   int measured = 0, measurements = 0;
   for (int t = 1; t <= 30; ++t) {
-    const Eigen::VectorXd& r = e.filter.innovation[t];
+    const auto r = e.filter.innovation[t];
     if (r.size() == 0) continue;
     nis += r.dot(e.filter.innovation_covariance[t].inverse() * r);
     ++measured;

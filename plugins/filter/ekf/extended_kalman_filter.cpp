@@ -105,10 +105,10 @@ void ExtendedKalmanFilter::run(const Model& model, const RunContext&, FilterResu
   const Eigen::VectorXd no_scale;  // empty: allocates nothing
   for (int t = 1; t <= T; ++t) {
     result.time[t] = model.epoch_time(t);
-    const Eigen::VectorXd& x_previous = result.filtered_mean[t - 1];
-    const Eigen::MatrixXd& P_previous = result.filtered_covariance[t - 1];
-    Eigen::VectorXd& x_predicted = result.predicted_mean[t];
-    Eigen::MatrixXd& P_predicted = result.predicted_covariance[t];
+    const auto x_previous = result.filtered_mean[t - 1];
+    const auto P_previous = result.filtered_covariance[t - 1];
+    auto x_predicted = result.predicted_mean[t];
+    auto P_predicted = result.predicted_covariance[t];
 
     // --- prediction ------------------------------------------------------------------------
     model.propagate(t, x_previous, x_predicted);
@@ -138,8 +138,8 @@ void ExtendedKalmanFilter::run(const Model& model, const RunContext&, FilterResu
     P_predicted += model.process_noise(t);
     result.cross_covariance[t] = FP_.transpose();  // C = P Fᵀ
 
-    Eigen::VectorXd& x = result.filtered_mean[t];
-    Eigen::MatrixXd& P = result.filtered_covariance[t];
+    auto x = result.filtered_mean[t];
+    auto P = result.filtered_covariance[t];
     const int m = model.measurement_dimension(t);
     if (m == 0) {  // an epoch without measurements: prediction only
       x = x_predicted;
@@ -182,7 +182,7 @@ void ExtendedKalmanFilter::run(const Model& model, const RunContext&, FilterResu
                                               values_.topRows(m), H_block, order_);
     }
     auto PHt = PHt_.leftCols(m);
-    Eigen::MatrixXd& S = result.innovation_covariance[t];
+    auto S = result.innovation_covariance[t];
     if (H_linear != nullptr) {
       PHt.noalias() = P_predicted * H_linear->transpose();
       S.noalias() = *H_linear * PHt;
@@ -195,7 +195,7 @@ void ExtendedKalmanFilter::run(const Model& model, const RunContext&, FilterResu
     if (result.record_measurement_cross_covariance)
       result.measurement_cross_covariance[t] = PHt;  // P_xy,t = P⁻ Hᵀ, before whitening
 
-    Eigen::VectorXd& innovation = result.innovation[t];
+    auto innovation = result.innovation[t];
     innovation = y - y_predicted;
     normalize(innovation);
     if (!innovation.allFinite()) {

@@ -64,18 +64,18 @@ void KalmanFilter::run(const Model& model, const RunContext& context, FilterResu
     // Prediction, eq. (1).
     offset_ = dynamics->known_input(t);
     if (theta_.size() > 0) offset_.noalias() -= C * theta_;
-    Eigen::VectorXd& x_predicted = result.predicted_mean[t];
+    auto x_predicted = result.predicted_mean[t];
     x_predicted.noalias() = A * result.filtered_mean[t - 1];
     x_predicted += offset_;
-    Eigen::MatrixXd& cross = result.cross_covariance[t];
+    auto cross = result.cross_covariance[t];
     cross.noalias() = result.filtered_covariance[t - 1] * A.transpose();
-    Eigen::MatrixXd& P_predicted = result.predicted_covariance[t];
+    auto P_predicted = result.predicted_covariance[t];
     P_predicted = Q;
     P_predicted.noalias() += A * cross;
     estimation::symmetrize(P_predicted);
 
-    Eigen::VectorXd& x = result.filtered_mean[t];
-    Eigen::MatrixXd& P = result.filtered_covariance[t];
+    auto x = result.filtered_mean[t];
+    auto P = result.filtered_covariance[t];
     x = x_predicted;
     P = P_predicted;
     const int m = model.measurement_dimension(t);
@@ -91,7 +91,7 @@ void KalmanFilter::run(const Model& model, const RunContext& context, FilterResu
                       std::to_string(H.rows()) + "x" + std::to_string(H.cols()) + ", R is " +
                       std::to_string(R.rows()) + "x" + std::to_string(R.cols()));
 
-    Eigen::VectorXd& innovation = result.innovation[t];
+    auto innovation = result.innovation[t];
     innovation = y;
     innovation.noalias() -= H * x_predicted;
     model.normalize_measurement_differences(t, innovation);
@@ -101,7 +101,7 @@ void KalmanFilter::run(const Model& model, const RunContext& context, FilterResu
     // P_xy,t = P_{t|t-1} H_tᵀ (= (H P)ᵀ, P_{t|t-1} being exactly symmetric), before whitening.
     if (result.record_measurement_cross_covariance)
       result.measurement_cross_covariance[t] = HP.transpose();
-    Eigen::MatrixXd& S = result.innovation_covariance[t];
+    auto S = result.innovation_covariance[t];
     S = R;
     S.noalias() += HP * H.transpose();
     estimation::symmetrize(S);

@@ -132,7 +132,7 @@ std::string UnscentedKalmanFilter::explain_indefinite(const CovarianceOrigin& or
             "sigma_points: cubature, or repair: nearest_pd";
     fix = text.str();
   }
-  if (origin.updated != nullptr && origin.update_epoch >= 1 && !definite(*origin.updated))
+  if (origin.updated != nullptr && origin.update_epoch >= 1 && !definite(Eigen::Map<const Eigen::MatrixXd>(origin.updated, origin.updated_size, origin.updated_size)))
     return "; it lost definiteness in the measurement update of epoch " +
            std::to_string(origin.update_epoch) + " (P - P_xy S^-1 P_xy^T, eq. (16)); " + fix;
   if (origin.added_noise != nullptr) {
@@ -173,8 +173,8 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
 
   for (int t = 1; t <= T; ++t) {
     result.time[t] = model.epoch_time(t);
-    Eigen::VectorXd& x_predicted = result.predicted_mean[t];
-    Eigen::MatrixXd& P_predicted = result.predicted_covariance[t];
+    auto x_predicted = result.predicted_mean[t];
+    auto P_predicted = result.predicted_covariance[t];
 
     // --- prediction, eqs. (8)–(11) ----------------------------------------------------------
     if (linear != nullptr) {
@@ -184,14 +184,14 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
     } else {
       factor_covariance(result.filtered_covariance[t - 1], state_lower_,
                         "filtered covariance P_{t|t}", t - 1,
-                        {last_update == t - 1 ? &result.filtered_covariance[t - 1] : nullptr,
+                        {last_update == t - 1 ? result.filtered_covariance[t - 1].data() : nullptr, n,
                          last_update});
       prediction_.predict_unscented(model, t, result.filtered_mean[t - 1], state_lower_,
                                     x_predicted, P_predicted, result.cross_covariance[t]);
     }
 
-    Eigen::VectorXd& x = result.filtered_mean[t];
-    Eigen::MatrixXd& P = result.filtered_covariance[t];
+    auto x = result.filtered_mean[t];
+    auto P = result.filtered_covariance[t];
     const int m = model.measurement_dimension(t);
     if (m == 0) {  // an epoch without measurements: prediction only
       x = x_predicted;
@@ -208,7 +208,7 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
 
     // --- update, eqs. (12)–(16), sigma points redrawn from N(x_{t|t-1}, P_{t|t-1}) -----------
     factor_covariance(P_predicted, state_lower_, "predicted covariance P_{t|t-1}", t,
-                      {linear != nullptr ? &result.filtered_covariance[t - 1] : nullptr,
+                      {linear != nullptr ? result.filtered_covariance[t - 1].data() : nullptr, n,
                        last_update});
     set_.generate(x_predicted, state_lower_, sigma_);
     auto Y = measured_.topRows(m);
@@ -218,7 +218,7 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
       model.normalize_measurement_differences(t, differences);
     };
     estimation::center_sigma_points(set_, Y, y_predicted, normalize);  // eq. (13)
-    Eigen::MatrixXd& S = result.innovation_covariance[t];
+    auto S = result.innovation_covariance[t];
     estimation::unscented_covariance(set_, Y, S);  // eq. (14)
     S += R;
     auto P_xy = cross_.leftCols(m);
@@ -227,7 +227,7 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
     if (result.record_measurement_cross_covariance)
       result.measurement_cross_covariance[t] = P_xy;
 
-    Eigen::VectorXd& innovation = result.innovation[t];
+    auto innovation = result.innovation[t];
     innovation = y - y_predicted;
     normalize(innovation);
     if (!innovation.allFinite()) {
@@ -245,7 +245,7 @@ void UnscentedKalmanFilter::run(const Model& model, const RunContext& context,
     }
 
     auto L_S = innovation_lower_.topLeftCorner(m, m);
-    factor_covariance(S, L_S, "innovation covariance S_t", t, {nullptr, 0, &R});
+    factor_covariance(S, L_S, "innovation covariance S_t", t, {nullptr, 0, 0, &R});
     // Square-root form of eqs. (15)–(16): W = L_S⁻¹ P_XYᵀ, e = L_S⁻¹ ν,
     // x = x⁻ + Wᵀ e, P = P⁻ − Wᵀ W (exactly symmetric). Wᵀ = P_XY L_S⁻ᵀ is solved in place
     // of P_XY (n x m, no transpose), with the small-matrix kernels of covariance.hpp (Eigen's

@@ -61,7 +61,8 @@ class UnscentedKalmanFilter final : public Filter {
   struct CovarianceOrigin {
     /// The measurement-updated covariance P is made from (P itself for a filtered covariance,
     /// P_{t-1|t-1} for an exact linear prediction), and the epoch of that update (0: none).
-    const Eigen::MatrixXd* updated = nullptr;
+    const double* updated = nullptr;  ///< its values, updated_size x updated_size
+    Eigen::Index updated_size = 0;
     int update_epoch = 0;
     /// For S_t = Σ W^(c) δδᵀ + R_t: the noise covariance R_t.
     const Eigen::MatrixXd* added_noise = nullptr;

@@ -72,8 +72,8 @@ void AugmentedStateLearner::run(Model& model, Filter& filter, Smoother* smoother
     recorder.e_step();
     const int T = augmented.epoch_count();
     if (smoother != nullptr) smoother->run(augmented, filtered, context, smoothed);
-    const Eigen::VectorXd& mean = smoother ? smoothed.smoothed_mean[0] : filtered.filtered_mean[static_cast<std::size_t>(T)];
-    const Eigen::MatrixXd& covariance =
+    const auto mean = smoother ? smoothed.smoothed_mean[0] : filtered.filtered_mean[static_cast<std::size_t>(T)];
+    const auto covariance =
         smoother ? smoothed.smoothed_covariance[0] : filtered.filtered_covariance[static_cast<std::size_t>(T)];
     theta = mean.tail(p);
     posterior = covariance.bottomRightCorner(p, p);

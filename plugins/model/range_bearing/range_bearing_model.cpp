@@ -190,6 +190,9 @@ void RangeBearingModel::bind(DataSetPtr data) {
   epoch_transition_.assign(static_cast<size_t>(data->epoch_count()), 0);
   double previous_time = data->initial_time;
   std::vector<int> ids;
+  std::vector<char> seen(static_cast<size_t>(id_count), 0);  // per epoch: ids met so far
+  int previous_selection = -1, previous_transition = -1;     // of the previous epoch
+  double previous_dt = 0.0;
   for (int t = 1; t <= data->epoch_count(); ++t) {
     const MeasurementEpoch& epoch = data->epoch(t);
     const auto where = [&]() {
@@ -201,7 +204,9 @@ void RangeBearingModel::bind(DataSetPtr data) {
       throw DataError(where() + "time " + number(epoch.time) + " s does not follow the previous " +
                       number(previous_time) + " s (epoch times must increase)");
     previous_time = epoch.time;
-    epoch_transition_[static_cast<size_t>(t - 1)] = transition_index(dt);
+    if (previous_transition < 0 || dt != previous_dt) previous_transition = transition_index(dt);
+    previous_dt = dt;
+    epoch_transition_[static_cast<size_t>(t - 1)] = previous_transition;
 
     const Eigen::Index size = epoch.y.size();
     if (epoch.ids.empty()) {
@@ -216,20 +221,24 @@ void RangeBearingModel::bind(DataSetPtr data) {
         throw DataError(where() + "y has " + std::to_string(size) + " entries but " +
                         std::to_string(epoch.ids.size()) + " ids");
       ids = epoch.ids;
-      std::set<int> seen;
       for (int id : ids) {
         if (id < 0 || id >= id_count)
           throw DataError(where() + "measurement id " + std::to_string(id) +
                           " is not one of 0.." + std::to_string(id_count - 1) +
                           " (2k = range, 2k+1 = bearing of sensor k)");
-        if (!seen.insert(id).second)
+        if (seen[static_cast<size_t>(id)])
           throw DataError(where() + "measurement id " + std::to_string(id) + " appears twice");
+        seen[static_cast<size_t>(id)] = 1;
       }
+      for (int id : ids) seen[static_cast<size_t>(id)] = 0;
     }
     for (Eigen::Index i = 0; i < size; ++i)
       if (!std::isfinite(epoch.y[i]))
         throw DataError(where() + "measurement " + std::to_string(i) + " is " + number(epoch.y[i]));
-    epoch_selection_[static_cast<size_t>(t - 1)] = selection_index(ids);
+    // Consecutive epochs usually observe the same ids: no lookup then.
+    if (previous_selection < 0 || selections_[static_cast<size_t>(previous_selection)].ids != ids)
+      previous_selection = selection_index(ids);
+    epoch_selection_[static_cast<size_t>(t - 1)] = previous_selection;
   }
   attach(std::move(data));
 }

@@ -1,6 +1,7 @@
 #include "estimates_csv_sink.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -34,10 +35,38 @@ struct FileCloser {
   void operator()(std::FILE* file) const { std::fclose(file); }
 };
 
-void write_number(std::FILE* file, double value) {
-  if (std::isnan(value)) std::fputs("nan", file);
-  else std::fprintf(file, "%.17g", value);
-}
+/// One row of the file, formatted in memory and written with one fwrite: numbers as printf's
+/// "%.17g" would write them (std::to_chars with that precision is specified to give the same
+/// text, without the locale and stream machinery), NaN as "nan".
+class Row {
+ public:
+  void number(double value) {
+    if (std::isnan(value)) return text("nan");
+    const std::to_chars_result r =
+        std::to_chars(buffer_ + used_, buffer_ + sizeof buffer_, value, std::chars_format::general, 17);
+    used_ = static_cast<std::size_t>(r.ptr - buffer_);
+  }
+  void integer(int value) {
+    const std::to_chars_result r = std::to_chars(buffer_ + used_, buffer_ + sizeof buffer_, value);
+    used_ = static_cast<std::size_t>(r.ptr - buffer_);
+  }
+  void character(char c) { buffer_[used_++] = c; }
+  void text(const char* s) {
+    const std::size_t n = std::strlen(s);
+    std::memcpy(buffer_ + used_, s, n);
+    used_ += n;
+  }
+  /// Room left for one more number or short text.
+  bool full() const { return sizeof buffer_ - used_ < 64; }
+  void write(std::FILE* file) {
+    std::fwrite(buffer_, 1, used_, file);
+    used_ = 0;
+  }
+
+ private:
+  char buffer_[4096];
+  std::size_t used_ = 0;
+};
 
 }  // namespace
 
@@ -71,6 +100,7 @@ void EstimatesCsvSink::consume(const std::vector<ChainResult>& inputs, const Run
       throw DataError(node_label("sink.estimates_csv", context.node) + ": cannot write " +
                       path.string() + ": " + std::strerror(errno));
     std::FILE* out = file.get();
+    std::setvbuf(out, nullptr, _IOFBF, 1 << 20);  // few write calls for a long file
     std::fputs("time[s]", out);
     for (const auto& name : names) std::fprintf(out, ",%s", name.c_str());
     for (const auto& name : names) std::fprintf(out, ",sigma_%s", name.c_str());
@@ -80,29 +110,29 @@ void EstimatesCsvSink::consume(const std::vector<ChainResult>& inputs, const Run
     }
     if (stats.has_innovations) std::fputs(",measurements,nis", out);
     std::fputc('\n', out);
+    Row row;
+    const auto number = [&](double value) {
+      if (row.full()) row.write(out);  // a row of a very wide state: written in pieces
+      row.character(',');
+      row.number(value);
+    };
     for (size_t t = 0; t < mean.size(); ++t) {
-      write_number(out, stats.time[t]);
-      for (Eigen::Index i = 0; i < n; ++i) {
-        std::fputc(',', out);
-        write_number(out, mean[t][i]);
-      }
-      for (Eigen::Index i = 0; i < n; ++i) {
-        std::fputc(',', out);
-        write_number(out, std::sqrt(covariance[t](i, i)));
-      }
+      row.number(stats.time[t]);
+      const auto x = mean[t];
+      const auto P = covariance[t];
+      for (Eigen::Index i = 0; i < n; ++i) number(x[i]);
+      for (Eigen::Index i = 0; i < n; ++i) number(std::sqrt(P(i, i)));
       if (stats.has_truth) {
-        for (Eigen::Index i = 0; i < n; ++i) {
-          std::fputc(',', out);
-          write_number(out, (*truth)(i, static_cast<Eigen::Index>(t)));
-        }
-        std::fputc(',', out);
-        write_number(out, stats.nees[t]);
+        for (Eigen::Index i = 0; i < n; ++i) number((*truth)(i, static_cast<Eigen::Index>(t)));
+        number(stats.nees[t]);
       }
       if (stats.has_innovations) {
-        std::fprintf(out, ",%d,", stats.measurement_count[t]);
-        write_number(out, stats.nis[t]);
+        row.character(',');
+        row.integer(stats.measurement_count[t]);
+        number(stats.nis[t]);
       }
-      std::fputc('\n', out);
+      row.character('\n');
+      row.write(out);
     }
     if (std::ferror(out) || std::fflush(out) != 0)
       throw DataError(node_label("sink.estimates_csv", context.node) + ": error while writing " +

@@ -76,12 +76,12 @@ void Quantity::gather(int t, double absent, double* out) const {
   if (scalars != nullptr) {
     *out = (*scalars)[k];
   } else if (vectors != nullptr) {
-    const Eigen::VectorXd& v = (*vectors)[k];
+    const auto v = (*vectors)[k];
     const int m = static_cast<int>(v.size());  // == rows unless padded
     std::copy(v.data(), v.data() + m, out);
     std::fill(out + m, out + rows, absent);
   } else if (matrices != nullptr) {
-    const Eigen::MatrixXd& M = (*matrices)[k];
+    const auto M = (*matrices)[k];
     const int m = static_cast<int>(M.rows());  // == rows unless padded
     for (int r = 0; r < rows; ++r)
       for (int c = 0; c < cols; ++c) out[r * cols + c] = r < m && c < m ? M(r, c) : absent;
@@ -97,7 +97,7 @@ namespace {
 
 /// Sizes per epoch must be what filter.hpp / smoother.hpp promise: a sink must not write a
 /// misaligned table silently.
-void check_vectors(const std::vector<Eigen::VectorXd>& series, int epochs, int n, const std::string& what) {
+void check_vectors(const EpochVectors& series, int epochs, int n, const std::string& what) {
   if (static_cast<int>(series.size()) != epochs)
     throw DataError(what + " has " + std::to_string(series.size()) + " entries, expected T+1 = " + std::to_string(epochs));
   for (int t = 0; t < epochs; ++t)
@@ -106,12 +106,12 @@ void check_vectors(const std::vector<Eigen::VectorXd>& series, int epochs, int n
                       std::to_string(series[static_cast<std::size_t>(t)].size()) + ", expected n = " + std::to_string(n));
 }
 
-void check_matrices(const std::vector<Eigen::MatrixXd>& series, int epochs, int n, int first_epoch,
+void check_matrices(const EpochMatrices& series, int epochs, int n, int first_epoch,
                     const std::string& what) {
   if (static_cast<int>(series.size()) != epochs)
     throw DataError(what + " has " + std::to_string(series.size()) + " entries, expected T+1 = " + std::to_string(epochs));
   for (int t = first_epoch; t < epochs; ++t) {
-    const Eigen::MatrixXd& m = series[static_cast<std::size_t>(t)];
+    const auto m = series[static_cast<std::size_t>(t)];
     if (m.rows() != n || m.cols() != n)
       throw DataError(what + "[" + std::to_string(t) + "] is " + std::to_string(m.rows()) + " x " +
                       std::to_string(m.cols()) + ", expected n x n = " + std::to_string(n) + " x " + std::to_string(n));
@@ -119,7 +119,7 @@ void check_matrices(const std::vector<Eigen::MatrixXd>& series, int epochs, int 
 }
 
 Quantity state_vector(std::string dataset, std::string column, std::string description,
-                      const std::vector<Eigen::VectorXd>& series, const ChainQuantities& q) {
+                      const EpochVectors& series, const ChainQuantities& q) {
   Quantity v;
   v.dataset = std::move(dataset);
   v.column = std::move(column);
@@ -133,7 +133,7 @@ Quantity state_vector(std::string dataset, std::string column, std::string descr
 }
 
 Quantity state_matrix(std::string dataset, std::string column, std::string description, Shape shape,
-                      const std::vector<Eigen::MatrixXd>& series, const ChainQuantities& q, int first_epoch = 0) {
+                      const EpochMatrices& series, const ChainQuantities& q, int first_epoch = 0) {
   Quantity m;
   m.dataset = std::move(dataset);
   m.column = std::move(column);
@@ -150,8 +150,8 @@ Quantity state_matrix(std::string dataset, std::string column, std::string descr
 /// "<kind>_mean" / "<kind>_covariance".
 void add_estimates(ChainQuantities& q, const std::string& kind, const std::string& mean_column,
                    const std::string& covariance_column, const std::string& mean_description,
-                   const std::string& covariance_description, const std::vector<Eigen::VectorXd>& mean,
-                   const std::vector<Eigen::MatrixXd>& covariance) {
+                   const std::string& covariance_description, const EpochVectors& mean,
+                   const EpochMatrices& covariance) {
   const int n = static_cast<int>(q.state_names.size());
   check_vectors(mean, q.epochs, n, kind + "_mean");
   check_matrices(covariance, q.epochs, n, 0, kind + "_covariance");
@@ -246,7 +246,7 @@ ChainQuantities collect_quantities(const ChainResult& chain, const Selection& se
       q.measurement_count.resize(static_cast<std::size_t>(epochs));
       for (int t = 0; t < epochs; ++t) {
         const int m = static_cast<int>(f->innovation[static_cast<std::size_t>(t)].size());
-        const Eigen::MatrixXd& S = f->innovation_covariance[static_cast<std::size_t>(t)];
+        const auto S = f->innovation_covariance[static_cast<std::size_t>(t)];
         if (m > 0 && (S.rows() != m || S.cols() != m))
           throw DataError("innovation_covariance[" + std::to_string(t) + "] is " + std::to_string(S.rows()) + " x " +
                           std::to_string(S.cols()) + ", expected m_t x m_t = " + std::to_string(m) + " x " +

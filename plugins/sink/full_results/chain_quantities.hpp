@@ -59,8 +59,8 @@ struct Quantity {
 
   // Exactly one of these is set: the series the values come from.
   const std::vector<double>* scalars = nullptr;
-  const std::vector<Eigen::VectorXd>* vectors = nullptr;
-  const std::vector<Eigen::MatrixXd>* matrices = nullptr;
+  const EpochVectors* vectors = nullptr;
+  const EpochMatrices* matrices = nullptr;
   /// rows x (T+1), column-major, column t = epoch t (truth). Points into ChainQuantities'
   /// own storage (buffers, stable when it is moved).
   const double* columns = nullptr;

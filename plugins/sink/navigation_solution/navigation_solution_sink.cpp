@@ -120,8 +120,8 @@ void NavigationSolutionSink::consume(const std::vector<ChainResult>& inputs, con
     const bool smoothed = estimate_ == "smoothed" || (estimate_ == "automatic" && chain.smoother != nullptr);
     if (smoothed && chain.smoother == nullptr)
       throw ConfigError(what + ": estimate: smoothed, but the chain has no smoother (use filtered or automatic)");
-    const std::vector<Eigen::VectorXd>& means = smoothed ? chain.smoother->smoothed_mean : chain.filter->filtered_mean;
-    const std::vector<Eigen::MatrixXd>& covariances =
+    const EpochVectors& means = smoothed ? chain.smoother->smoothed_mean : chain.filter->filtered_mean;
+    const EpochMatrices& covariances =
         smoothed ? chain.smoother->smoothed_covariance : chain.filter->filtered_covariance;
     const std::vector<nav::NavigationState>& nominal = ins->ins_solution();
     const int T = chain.model->epoch_count();

@@ -42,8 +42,8 @@ Table ins_solution_table(const ChainResult& input) {
                       "connect a source.gnss_spp node or a filter/smoother over model.tight_ins_gps / loose_ins_gps");
   }
   const bool smoothed = input.smoother != nullptr && !input.smoother->smoothed_mean.empty();
-  const std::vector<Eigen::VectorXd>& means = smoothed ? input.smoother->smoothed_mean : input.filter->filtered_mean;
-  const std::vector<Eigen::MatrixXd>& covariances =
+  const EpochVectors& means = smoothed ? input.smoother->smoothed_mean : input.filter->filtered_mean;
+  const EpochMatrices& covariances =
       smoothed ? input.smoother->smoothed_covariance : input.filter->filtered_covariance;
   const int T = model.epoch_count();
   std::vector<double> times(static_cast<std::size_t>(T) + 1);

@@ -1,5 +1,8 @@
 #include "summary_metrics_sink.hpp"
 
+#include <algorithm>
+#include <iterator>
+
 #include "estgraph/error.hpp"
 
 namespace estgraph::plugins {
@@ -21,8 +24,22 @@ SummaryMetricsSink::SummaryMetricsSink(const Parameters& params) {
   choice_ = estimation::estimate_choice(params);
 }
 
+namespace {
+
+/// The NIS summary of one filter result, computed for the first chain that has it.
+struct InnovationSummary {
+  const FilterResult* filter = nullptr;
+  double mean_nis = 0.0;
+  double nis_per_measurement = 0.0;
+};
+
+}  // namespace
+
 void SummaryMetricsSink::consume(const std::vector<ChainResult>& inputs, const RunContext& context,
                                  Metrics& metrics) {
+  // `filter -> metrics` and `smoother -> metrics` share one filter result: its NIS (one
+  // Cholesky factorization of S_t per epoch) is computed once.
+  std::vector<InnovationSummary> innovations;
   for (const ChainResult& chain : inputs) {
     const std::string prefix = chain.node + ".";
     bool wrote = false;
@@ -31,8 +48,12 @@ void SummaryMetricsSink::consume(const std::vector<ChainResult>& inputs, const R
       wrote = true;
     }
     if (const auto estimates = estimation::select_estimates(chain, choice_)) {
-      const estimation::ChainStatistics stats =
-          estimation::compute_chain_statistics(chain, *estimates);
+      auto known = std::find_if(innovations.begin(), innovations.end(),
+                                [&](const InnovationSummary& i) { return i.filter == chain.filter; });
+      const bool nis_known = chain.filter != nullptr && known != innovations.end();
+      const estimation::ChainStatistics stats = estimation::compute_chain_statistics(
+          chain, *estimates,
+          nis_known ? estimation::StatisticsParts::EstimatesOnly : estimation::StatisticsParts::All);
       if (stats.has_truth) {
         std::vector<std::string> names = chain.model->state_names();
         for (Eigen::Index i = 0; i < stats.rmse.size(); ++i)
@@ -42,8 +63,12 @@ void SummaryMetricsSink::consume(const std::vector<ChainResult>& inputs, const R
         metrics[prefix + "mean_nees"] = stats.mean_nees;
       }
       if (stats.has_innovations) {
-        metrics[prefix + "mean_nis"] = stats.mean_nis;
-        metrics[prefix + "nis_per_measurement"] = stats.nis_per_measurement;
+        innovations.push_back({chain.filter, stats.mean_nis, stats.nis_per_measurement});
+        known = std::prev(innovations.end());
+      }
+      if (stats.has_innovations || nis_known) {
+        metrics[prefix + "mean_nis"] = known->mean_nis;
+        metrics[prefix + "nis_per_measurement"] = known->nis_per_measurement;
       }
       wrote = true;
     }

@@ -136,13 +136,13 @@ void UnscentedRauchTungStriebelSmoother::run(const Model& model, const FilterRes
   cross_covariance_.resize(n, n);
   lower_.resize(n, n);
   const auto predict = [&](int t) {
-    const Eigen::VectorXd& x = filtered.filtered_mean[static_cast<size_t>(t - 1)];
-    const Eigen::MatrixXd& P = filtered.filtered_covariance[static_cast<size_t>(t - 1)];
+    const auto x = filtered.filtered_mean[static_cast<size_t>(t - 1)];
+    const auto P = filtered.filtered_covariance[static_cast<size_t>(t - 1)];
     estimation::factor_lower_cholesky(P, lower_, "filtered covariance P_{t|t}", t - 1);
     prediction_.predict_unscented(model, t, x, lower_, predicted_mean_, predicted_covariance_,
                                   cross_covariance_);
-    return estimation::PredictionView{&predicted_mean_, &predicted_covariance_,
-                                      &cross_covariance_};
+    return estimation::PredictionView{predicted_mean_.data(), predicted_covariance_.data(),
+                                      cross_covariance_.data()};
   };
   try {
     backward_.run(filtered, predict, result);

@@ -101,6 +101,9 @@ class CsvFile {
       }
     } else {
       text_ = read_regular_input_file(path_, "the CSV file", kMaxDataFileBytes);
+      // The row and cell tables are sized once from the line count instead of growing by
+      // doubling, which copied them and paged them in again at every step.
+      line_count_ = 1 + static_cast<std::size_t>(std::count(text_.begin(), text_.end(), '\n'));
       std::size_t begin = 0;
       if (text_.compare(0, 3, "\xEF\xBB\xBF") == 0) begin = 3;  // a spreadsheet's UTF-8 byte-order mark
       for (int number = 1; begin < text_.size(); ++number) {
@@ -201,6 +204,9 @@ class CsvFile {
       }
       cells_.resize(first_cell);  // the header's cells may point into a line that is not text_
       have_header_ = true;
+      const std::size_t rows = std::min(line_count_, kMaxCsvCells / names_.size() + 1);
+      rows_.reserve(rows);
+      cells_.reserve(rows * names_.size());
       return;
     }
     const std::size_t count = cells_.size() - first_cell;
@@ -220,6 +226,7 @@ class CsvFile {
   std::map<std::string, int> index_;
   std::vector<Cell> cells_;
   std::vector<Row> rows_;
+  std::size_t line_count_ = 0;  // of text_ (0: header only): bounds the data rows
 };
 
 }  // namespace

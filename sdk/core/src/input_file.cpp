@@ -65,6 +65,11 @@ std::ifstream open_regular_input_file(const fs::path& path, const std::string& w
 std::string read_regular_input_file(const fs::path& path, const std::string& what, std::uintmax_t max_bytes) {
   std::ifstream in = open_regular_input_file(path, what, max_bytes);
   std::string content;
+  // Sized once from the file: growing by doubling would copy (and page in) the text again and
+  // again. A file that grows meanwhile still reads to its end, within max_bytes.
+  std::error_code size_error;
+  const std::uintmax_t size = fs::file_size(path, size_error);
+  if (!size_error && size <= max_bytes) content.reserve(static_cast<std::size_t>(size));
   char buffer[1 << 16];
   while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
     content.append(buffer, static_cast<std::size_t>(in.gcount()));

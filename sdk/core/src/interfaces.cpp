@@ -77,26 +77,23 @@ void FilterResult::resize_for(const Model& model) {
   const int n = model.state_dimension();
   const size_t count = static_cast<size_t>(model.epoch_count() + 1);
   time.resize(count);
-  filtered_mean.resize(count);
-  filtered_covariance.resize(count);
-  predicted_mean.resize(count);
-  predicted_covariance.resize(count);
-  cross_covariance.resize(count);
-  innovation.resize(count);
-  innovation_covariance.resize(count);
-  measurement_cross_covariance.resize(record_measurement_cross_covariance ? count : 0);
-  for (size_t t = 0; t < count; ++t) {
-    const int m = t == 0 ? 0 : model.measurement_dimension(static_cast<int>(t));
-    filtered_mean[t].resize(n);
-    filtered_covariance[t].resize(n, n);
-    predicted_mean[t].resize(n);
-    predicted_covariance[t].resize(n, n);
-    cross_covariance[t].resize(n, n);
-    innovation[t].resize(m);
-    innovation_covariance[t].resize(m, m);
+  filtered_mean.resize(count, n);
+  filtered_covariance.resize(count, n, n);
+  predicted_mean.resize(count, n);
+  predicted_covariance.resize(count, n, n);
+  cross_covariance.resize(count, n, n);
+  const auto m = [&](size_t t) { return t == 0 ? 0 : model.measurement_dimension(static_cast<int>(t)); };
+  const auto one = [](size_t) { return 1; };
+  const auto state = [&](size_t) { return n; };
+  innovation.resize_each(count, m, one);
+  innovation_covariance.resize_each(count, m, m);
+  if (record_measurement_cross_covariance) {
+    measurement_cross_covariance.resize_each(count, state, m);
     // Zeroed, so that a filter ignoring the request hands the sensitivity recursion zeros (an
     // "untouched parameter" it reports) rather than uninitialised memory.
-    if (record_measurement_cross_covariance) measurement_cross_covariance[t].setZero(n, m);
+    measurement_cross_covariance.set_zero();
+  } else {
+    measurement_cross_covariance.clear();
   }
   epoch_log_likelihood.assign(count, 0.0);
   sigma_points.reset();
@@ -124,16 +121,10 @@ void FilterResult::start(const Model& model, const char* plugin, const std::stri
 void SmootherResult::resize_for(const Model& model) {
   const int n = model.state_dimension();
   const size_t count = static_cast<size_t>(model.epoch_count() + 1);
-  smoothed_mean.resize(count);
-  smoothed_covariance.resize(count);
-  lag_one_covariance.resize(count);
-  gain.resize(count);
-  for (size_t t = 0; t < count; ++t) {
-    smoothed_mean[t].resize(n);
-    smoothed_covariance[t].resize(n, n);
-    lag_one_covariance[t].resize(n, n);
-    gain[t].resize(n, n);
-  }
+  smoothed_mean.resize(count, n);
+  smoothed_covariance.resize(count, n, n);
+  lag_one_covariance.resize(count, n, n);
+  gain.resize(count, n, n);
 }
 
 void Sink::summarize(const CampaignSummary&, const RunContext&) {}

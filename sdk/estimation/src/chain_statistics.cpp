@@ -33,6 +33,11 @@ std::optional<EstimateSeries> select_estimates(const ChainResult& chain, Estimat
 }
 
 ChainStatistics compute_chain_statistics(const ChainResult& chain, const EstimateSeries& estimates) {
+  return compute_chain_statistics(chain, estimates, StatisticsParts::All);
+}
+
+ChainStatistics compute_chain_statistics(const ChainResult& chain, const EstimateSeries& estimates,
+                                         StatisticsParts parts) {
   ChainStatistics stats;
   const auto& mean = *estimates.mean;
   const auto& covariance = *estimates.covariance;
@@ -69,7 +74,8 @@ ChainStatistics compute_chain_statistics(const ChainResult& chain, const Estimat
     stats.mean_nees = sum / count;
   }
 
-  if (chain.filter != nullptr && static_cast<int>(chain.filter->innovation.size()) == count) {
+  if (parts == StatisticsParts::All && chain.filter != nullptr &&
+      static_cast<int>(chain.filter->innovation.size()) == count) {
     stats.has_innovations = true;
     stats.nis.assign(static_cast<size_t>(count), std::numeric_limits<double>::quiet_NaN());
     stats.measurement_count.assign(static_cast<size_t>(count), 0);
@@ -77,7 +83,7 @@ ChainStatistics compute_chain_statistics(const ChainResult& chain, const Estimat
     long measured_epochs = 0, measurements = 0;
     Eigen::VectorXd whitened;
     for (int t = 1; t < count; ++t) {
-      const Eigen::VectorXd& r = chain.filter->innovation[static_cast<size_t>(t)];
+      const auto r = chain.filter->innovation[static_cast<size_t>(t)];
       const int m = static_cast<int>(r.size());
       stats.measurement_count[static_cast<size_t>(t)] = m;
       if (m == 0) continue;

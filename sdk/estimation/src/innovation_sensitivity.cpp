@@ -13,11 +13,11 @@ namespace {
 
 const char* const kPrefix = "innovation sensitivity: ";
 
-std::string shape(const Eigen::MatrixXd& M) {
+std::string shape(const Eigen::Ref<const Eigen::MatrixXd>& M) {
   return std::to_string(M.rows()) + " x " + std::to_string(M.cols());
 }
 
-[[noreturn]] void throw_shape(int t, const char* what, const Eigen::MatrixXd& M, Eigen::Index rows,
+[[noreturn]] void throw_shape(int t, const char* what, const Eigen::Ref<const Eigen::MatrixXd>& M, Eigen::Index rows,
                               Eigen::Index cols) {
   throw ConfigError(std::string(kPrefix) + "at epoch " + std::to_string(t) + " " + what + " is " +
                     shape(M) + ", expected " + std::to_string(rows) + " x " +
@@ -63,7 +63,7 @@ void solve_lower_transpose_right(const Eigen::Ref<const Eigen::MatrixXd>& L,
 }
 
 /// factor_lower_cholesky with the message prefixed (the throw path only).
-void factor(const Eigen::MatrixXd& P, Eigen::Ref<Eigen::MatrixXd> L, const char* what, int t) {
+void factor(const Eigen::Ref<const Eigen::MatrixXd>& P, Eigen::Ref<Eigen::MatrixXd> L, const char* what, int t) {
   try {
     factor_lower_cholesky(P, L, what, t);
   } catch (const NumericalError& error) {
@@ -138,7 +138,7 @@ void InnovationSensitivity::compute(const Model& model, const FilterResult& filt
     D_predicted_.noalias() = A.lazyProduct(D_);
     if (p > 0) D_predicted_ -= C;
 
-    const Eigen::VectorXd& innovation = filtered.innovation[k];
+    const auto innovation = filtered.innovation[k];
     const Eigen::Index m = innovation.size();
     Eigen::MatrixXd& J = innovation_jacobian_[k];
     J.resize(m, p);
@@ -146,9 +146,9 @@ void InnovationSensitivity::compute(const Model& model, const FilterResult& filt
       D_ = D_predicted_;
       continue;
     }
-    const Eigen::MatrixXd& P_predicted = filtered.predicted_covariance[k];
-    const Eigen::MatrixXd& S = filtered.innovation_covariance[k];
-    const Eigen::MatrixXd& P_xy = filtered.measurement_cross_covariance[k];
+    const auto P_predicted = filtered.predicted_covariance[k];
+    const auto S = filtered.innovation_covariance[k];
+    const auto P_xy = filtered.measurement_cross_covariance[k];
     if (P_predicted.rows() != n || P_predicted.cols() != n)
       throw_shape(t, "the predicted covariance P_{t|t-1}", P_predicted, n, n);
     if (S.rows() != m || S.cols() != m) throw_shape(t, "the innovation covariance S_t", S, m, m);

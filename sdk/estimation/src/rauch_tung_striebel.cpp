@@ -8,21 +8,14 @@
 
 namespace estgraph::estimation {
 
-namespace {
-void size_entries(std::vector<Eigen::MatrixXd>& entries, size_t count, Eigen::Index n) {
-  entries.resize(count);
-  for (auto& entry : entries) entry.resize(n, n);  // no-op when the size matches
-}
-}  // namespace
-
 void RauchTungStriebelBackwardPass::run(const FilterResult& filtered, SmootherResult& result) {
   check_filtered(filtered, true);
   prepare(filtered, result);
   for (int t = filtered.epoch_count() - 1; t >= 0; --t) {
     const size_t next = static_cast<size_t>(t + 1);
     step(filtered, t,
-         PredictionView{&filtered.predicted_mean[next], &filtered.predicted_covariance[next],
-                        &filtered.cross_covariance[next]},
+         PredictionView{filtered.predicted_mean[next].data(), filtered.predicted_covariance[next].data(),
+                        filtered.cross_covariance[next].data()},
          result);
   }
 }
@@ -52,11 +45,10 @@ void RauchTungStriebelBackwardPass::prepare(const FilterResult& filtered, Smooth
   const int T = filtered.epoch_count();
   const size_t count = static_cast<size_t>(T + 1), last = static_cast<size_t>(T);
   const Eigen::Index n = filtered.filtered_mean[last].size();
-  result.smoothed_mean.resize(count);
-  for (auto& mean : result.smoothed_mean) mean.resize(n);
-  size_entries(result.smoothed_covariance, count, n);
-  size_entries(result.lag_one_covariance, count, n);
-  size_entries(result.gain, count, n);
+  result.smoothed_mean.resize(count, n);  // no allocation when the sizes match
+  result.smoothed_covariance.resize(count, n, n);
+  result.lag_one_covariance.resize(count, n, n);
+  result.gain.resize(count, n, n);
   lower_.resize(n, n);
   covariance_step_.resize(n, n);
   product_.resize(n, n);
@@ -72,11 +64,10 @@ void RauchTungStriebelBackwardPass::step(const FilterResult& filtered, int t,
                                          const PredictionView& prediction, SmootherResult& result) {
   const size_t now = static_cast<size_t>(t), next = now + 1;
   const Eigen::Index n = lower_.rows();
-  const Eigen::MatrixXd& P_predicted = *prediction.covariance;
-  const Eigen::MatrixXd& C = *prediction.cross_covariance;
-  if (P_predicted.rows() != n || P_predicted.cols() != n || C.rows() != n || C.cols() != n ||
-      prediction.mean->size() != n || filtered.filtered_mean[now].size() != n ||
-      filtered.filtered_covariance[now].rows() != n)
+  const Eigen::Map<const Eigen::MatrixXd> P_predicted(prediction.covariance, n, n);
+  const Eigen::Map<const Eigen::MatrixXd> C(prediction.cross_covariance, n, n);
+  const Eigen::Map<const Eigen::VectorXd> x_predicted(prediction.mean, n);
+  if (filtered.filtered_mean[now].size() != n || filtered.filtered_covariance[now].rows() != n)
     throw NumericalError("epoch " + std::to_string(t + 1) +
                          " of the filter result has the wrong state dimension (expected " +
                          std::to_string(n) + ")");
@@ -84,21 +75,21 @@ void RauchTungStriebelBackwardPass::step(const FilterResult& filtered, int t,
   // The small-matrix kernels of covariance.hpp: at n ≈ 10 Eigen's blocked triangular solves
   // and GEMM spend their time packing. J_t = C_{t+1} P_{t+1|t}⁻¹ = (C L⁻ᵀ) L⁻¹ by two
   // triangular solves from the right, eq. (18) in the general form.
-  Eigen::MatrixXd& J = result.gain[now];
+  auto J = result.gain[now];
   J = C;
   solve_lower_transpose_right_in_place(lower_, J);
   solve_lower_right_in_place(lower_, J);
 
   // x_{t|T}, eq. (17).
-  mean_step_ = result.smoothed_mean[next] - *prediction.mean;
-  Eigen::VectorXd& x_smoothed = result.smoothed_mean[now];
+  mean_step_ = result.smoothed_mean[next] - x_predicted;
+  auto x_smoothed = result.smoothed_mean[now];
   multiply(J, mean_step_, x_smoothed);
   x_smoothed += filtered.filtered_mean[now];
 
   // P_{t|T} = P_{t|t} + J (P_{t+1|T} − P_{t+1|t}) Jᵀ, its lower triangle mirrored.
   covariance_step_ = result.smoothed_covariance[next] - P_predicted;
   multiply(J, covariance_step_, product_);
-  Eigen::MatrixXd& P_smoothed = result.smoothed_covariance[now];
+  auto P_smoothed = result.smoothed_covariance[now];
   multiply_transposed_lower(product_, J, P_smoothed);
   P_smoothed.triangularView<Eigen::Lower>() += filtered.filtered_covariance[now];
   mirror_lower_triangle(P_smoothed);

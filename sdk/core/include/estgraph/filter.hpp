@@ -7,27 +7,29 @@
 #include <string>
 #include <vector>
 
+#include "estgraph/epoch_array.hpp"
 #include "estgraph/model.hpp"
 #include "estgraph/run_context.hpp"
 #include "estgraph/sigma_point_rule.hpp"
 
 namespace estgraph {
 
-/// Per-epoch Gaussian summaries of a forward pass. All vectors have T+1 entries indexed by
+/// Per-epoch Gaussian summaries of a forward pass. All arrays have T+1 entries indexed by
 /// epoch t = 0..T; entry 0 holds the prior (filtered = predicted = (m_0, P_0), no innovation).
-/// Storage is reused: a filter resizes only when dimensions change, so an EM loop allocates
-/// once.
+/// Each array is one contiguous block (epoch_array.hpp: entry t is an Eigen::Map) sized by
+/// resize_for() from the model; storage is reused, so an EM loop or the runs of a campaign
+/// allocate once.
 struct FilterResult {
   std::vector<double> time;                          ///< s
-  std::vector<Eigen::VectorXd> filtered_mean;        ///< x_{t|t}, n
-  std::vector<Eigen::MatrixXd> filtered_covariance;  ///< P_{t|t}, n x n
-  std::vector<Eigen::VectorXd> predicted_mean;       ///< x_{t|t-1}, n
-  std::vector<Eigen::MatrixXd> predicted_covariance; ///< P_{t|t-1}, n x n
+  EpochVectors filtered_mean;                 ///< x_{t|t}, n
+  EpochMatrices filtered_covariance;    ///< P_{t|t}, n x n
+  EpochVectors predicted_mean;               ///< x_{t|t-1}, n
+  EpochMatrices predicted_covariance;  ///< P_{t|t-1}, n x n
   /// Cov(x_{t-1}, x_t | y_{1:t-1}), n x n: the cross-covariance of the prediction step
   /// (P_{t-1|t-1} A_tᵀ for linear dynamics). RTS-type smoothers use it for their gain.
-  std::vector<Eigen::MatrixXd> cross_covariance;
-  std::vector<Eigen::VectorXd> innovation;            ///< y_t − ŷ_{t|t-1}, m_t
-  std::vector<Eigen::MatrixXd> innovation_covariance; ///< S_t, m_t x m_t
+  EpochMatrices cross_covariance;
+  EpochVectors innovation;                 ///< y_t − ŷ_{t|t-1}, m_t
+  EpochMatrices innovation_covariance;  ///< S_t, m_t x m_t
   /// Set by the caller before run() to ask for measurement_cross_covariance (learners'
   /// sensitivity recursion, estimation/innovation_sensitivity.hpp). Off: nothing is recorded
   /// and nothing costs.
@@ -36,7 +38,7 @@ struct FilterResult {
   /// measurements: n x 0); empty unless record_measurement_cross_covariance. The gain is
   /// K_t = P_xy,t S_t⁻¹ and the (statistical) linearisation of h_t is H_t = P_xy,tᵀ P_{t|t-1}⁻¹
   /// (exactly P_{t|t-1} H_tᵀ for the Kalman filter and the EKF).
-  std::vector<Eigen::MatrixXd> measurement_cross_covariance;
+  EpochMatrices measurement_cross_covariance;
   /// The sigma-point rule of the pass, set by sigma-point filters (filter.ukf); empty for
   /// filters without sigma points (filter.kalman, filter.ekf). resize_for() clears it.
   std::optional<SigmaPointRuleChoice> sigma_points;

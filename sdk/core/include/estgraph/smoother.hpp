@@ -9,14 +9,15 @@
 
 namespace estgraph {
 
-/// Smoothed Gaussian summaries; T+1 entries indexed by epoch t = 0..T.
+/// Smoothed Gaussian summaries; T+1 entries indexed by epoch t = 0..T, each array one
+/// contiguous block (epoch_array.hpp) sized by resize_for().
 struct SmootherResult {
-  std::vector<Eigen::VectorXd> smoothed_mean;        ///< x_{t|T}, n
-  std::vector<Eigen::MatrixXd> smoothed_covariance;  ///< P_{t|T}, n x n
+  EpochVectors smoothed_mean;                ///< x_{t|T}, n
+  EpochMatrices smoothed_covariance;   ///< P_{t|T}, n x n
   /// P_{t,t-1|T} = Cov(x_t, x_{t-1} | y_{1:T}), n x n, for t = 1..T (entry 0 unused).
-  std::vector<Eigen::MatrixXd> lag_one_covariance;
+  EpochMatrices lag_one_covariance;
   /// Smoother gain J_t = Cov(x_t, x_{t+1}|y_{1:t}) P_{t+1|t}^{-1}, t = 0..T-1 (eq. (17)).
-  std::vector<Eigen::MatrixXd> gain;
+  EpochMatrices gain;
 
   int epoch_count() const { return static_cast<int>(smoothed_mean.size()) - 1; }
   void resize_for(const Model& model);

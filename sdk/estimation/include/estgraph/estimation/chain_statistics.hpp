@@ -24,8 +24,8 @@ enum class EstimateChoice {
 
 /// The means and covariances a chain's estimates consist of (T+1 entries each).
 struct EstimateSeries {
-  const std::vector<Eigen::VectorXd>* mean = nullptr;
-  const std::vector<Eigen::MatrixXd>* covariance = nullptr;
+  const EpochVectors* mean = nullptr;
+  const EpochMatrices* covariance = nullptr;
   std::string label;  ///< "filtered" or "smoothed"
 };
 
@@ -49,9 +49,20 @@ struct ChainStatistics {
   double nis_per_measurement = 0.0;      ///< Σ NIS_t / Σ m_t (expected 1)
 };
 
+/// Which parts compute_chain_statistics computes. The NIS depends on the filter result only:
+/// a sink with several chains on one filter (`filter -> sink` and `smoother -> sink`) computes
+/// it once and skips it for the others.
+enum class StatisticsParts {
+  All,             ///< estimates (truth, NEES, RMSE) and innovations (NIS)
+  EstimatesOnly,   ///< has_innovations stays false
+};
+
 /// Computes the statistics of `estimates` (from select_estimates) of `chain`. Truth is taken
 /// from chain.model->true_states(). Throws NumericalError naming the epoch if a covariance
 /// is not positive definite.
 ChainStatistics compute_chain_statistics(const ChainResult& chain, const EstimateSeries& estimates);
+/// The same, computing only `parts`.
+ChainStatistics compute_chain_statistics(const ChainResult& chain, const EstimateSeries& estimates,
+                                         StatisticsParts parts);
 
 }  // namespace estgraph::estimation

@@ -22,12 +22,14 @@
 
 namespace estgraph::estimation {
 
-/// The prediction of one epoch t as the backward pass reads it: x_{t|t-1} (n),
-/// P_{t|t-1} (n x n) and C_t = Cov(x_{t-1}, x_t | y_{1:t-1}) (n x n). Non-owning.
+/// The prediction of one epoch t as the backward pass reads it: x_{t|t-1} (n values),
+/// P_{t|t-1} (n x n) and C_t = Cov(x_{t-1}, x_t | y_{1:t-1}) (n x n), column-major, n the
+/// state dimension of the filter result (e.g. VectorXd::data(), or an EpochArray entry's).
+/// Non-owning.
 struct PredictionView {
-  const Eigen::VectorXd* mean = nullptr;
-  const Eigen::MatrixXd* covariance = nullptr;
-  const Eigen::MatrixXd* cross_covariance = nullptr;
+  const double* mean = nullptr;
+  const double* covariance = nullptr;
+  const double* cross_covariance = nullptr;
 };
 
 class RauchTungStriebelBackwardPass {

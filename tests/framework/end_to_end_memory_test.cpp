@@ -1,0 +1,94 @@
+// Peak memory of a whole `estgraph run` grows linearly with the data set, at a bounded cost
+// per epoch (issue 12): CSV source → model.range_bearing (4 states) → filter.ukf →
+// smoother.urts → sink.summary_metrics, run as a child process at two lengths T; its peak
+// resident set (getrusage ru_maxrss) gives bytes per epoch = ΔRSS / ΔT.
+//
+// The bounds: the filter and smoother results alone need 928 B per epoch (per epoch t: x, P
+// filtered and predicted, the prediction cross-covariance, the innovation (m = 2) and S_t, the
+// time and log-likelihood term; x, P, lag-one covariance and gain smoothed: 116 doubles), so
+// a measurement below that did not see the run; the data set, the CSV text and its cell table
+// add about 350 B, and 2 MiB huge pages round each block up. Above 1 500 B per epoch, storage
+// went back to one heap block per entry (1 600 B per epoch before issue 12) or something else
+// grows with T.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "../../bench/common/range_bearing_track.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kResultBytesPerEpoch = 928;
+constexpr double kMaxBytesPerEpoch = 1500;
+
+/// Peak resident set in bytes of `estgraph run` on the range-bearing graph over T epochs.
+double peak_resident_bytes(const fs::path& root, int epochs) {
+  const fs::path folder = root / ("T" + std::to_string(epochs));
+  fs::create_directories(folder);
+  bench::write_range_bearing_track(folder / "track.csv", epochs);
+  std::ofstream(folder / "graph.yaml") << "estgraph: 1\nname: memory\nnodes:\n"
+                                       << bench::range_bearing_graph_nodes()
+                                       << "  metrics:  { plugin: sink.summary_metrics }\n"
+                                          "edges:\n  - data -> model -> filter -> smoother -> metrics\n"
+                                          "  - filter -> metrics\n";
+  std::vector<std::string> arguments = {ESTGRAPH_EXECUTABLE, "run", (folder / "graph.yaml").string(), "--out",
+                                        (folder / "out").string(), "-q", "--plugin-path", ESTGRAPH_BUILD_PLUGIN_DIR};
+  std::vector<char*> argv;
+  for (std::string& a : arguments) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int started = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (started != 0) {
+    ADD_FAILURE() << "cannot start " << argv[0] << ": " << std::strerror(started);
+    return 0;
+  }
+  int status = 0;
+  rusage usage{};
+  if (wait4(pid, &status, 0, &usage) != pid) {
+    ADD_FAILURE() << "wait4: " << std::strerror(errno);
+    return 0;
+  }
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "estgraph run failed at T = " << epochs;
+  fs::remove_all(folder);  // written by this test
+  return 1024.0 * static_cast<double>(usage.ru_maxrss);
+}
+
+TEST(EndToEndMemory, PeakResidentSetGrowsLinearlyWithBoundedBytesPerEpoch) {
+  // A spawned child starts in this process's memory and inherits its peak in ru_maxrss (exec
+  // keeps the high-water mark): this test process stays far below the runs' peaks.
+  const fs::path root = fs::path(ESTGRAPH_TEST_WORK_DIR) / "end_to_end_memory";
+  fs::remove_all(root);  // this test's own scratch folder
+  const int small = 20000, middle = 60000, large = 100000;
+  const double at_small = peak_resident_bytes(root, small);
+  const double at_middle = peak_resident_bytes(root, middle);
+  const double at_large = peak_resident_bytes(root, large);
+  const double first = (at_middle - at_small) / (middle - small);
+  const double second = (at_large - at_middle) / (large - middle);
+  const double overall = (at_large - at_small) / (large - small);
+  std::printf("[memory] peak RSS %.1f / %.1f / %.1f MB at T = %d / %d / %d: %.0f B per epoch (%.0f, %.0f)\n",
+              at_small / 1e6, at_middle / 1e6, at_large / 1e6, small, middle, large, overall, first, second);
+  EXPECT_GT(overall, kResultBytesPerEpoch);
+  EXPECT_LT(overall, kMaxBytesPerEpoch);
+  // Linear: the cost of an epoch does not grow with T (2 MiB huge pages round each block).
+  EXPECT_NEAR(first, second, 0.25 * overall);
+}
+
+}  // namespace
