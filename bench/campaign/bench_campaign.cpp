@@ -27,6 +27,7 @@
 #include "estgraph/model.hpp"
 #include "estgraph/smoother.hpp"
 #include "estgraph/source.hpp"
+#include "../common/graph_pass.hpp"
 #include "../common/range_bearing_track.hpp"
 
 namespace fs = std::filesystem;
@@ -77,24 +78,8 @@ void CampaignPerRunVsPass(benchmark::State& state) {
   const fs::path folder = fs::temp_directory_path() /
                           ("estgraph_bench_campaign_" + std::to_string(epochs) + (sink ? "_sink" : ""));
   const fw::ValidatedGraph graph = fw::load_graph(write_graph(folder, epochs, sink), {}, {ESTGRAPH_BUILD_PLUGIN_DIR});
-  auto node = [&](const char* name) -> const fw::ResolvedNode& {
-    return graph.nodes[static_cast<std::size_t>(graph.index_of(name))];
-  };
-
   // The pass: the graph's own plugins and parameters, bound to the data the source reads.
-  estgraph::NullReporter reporter;
-  estgraph::RunContext context;
-  context.reporter = &reporter;
-  context.node = "bench";
-  const auto source = node("data").library->create_as<estgraph::Source>(node("data").parameters);
-  const auto model = node("model").library->create_as<estgraph::Model>(node("model").parameters);
-  model->bind(source->generate(context));
-  const auto filter = node("filter").library->create_as<estgraph::Filter>(node("filter").parameters);
-  const auto smoother = node("smoother").library->create_as<estgraph::Smoother>(node("smoother").parameters);
-  estgraph::FilterResult filtered;
-  estgraph::SmootherResult smoothed;
-  filter->run(*model, context, filtered);  // sizes the storage
-  smoother->run(*model, filtered, context, smoothed);
+  bench::GraphPass kernel(graph);
 
   fw::RunOptions options;
   options.quiet = true;
@@ -102,9 +87,8 @@ void CampaignPerRunVsPass(benchmark::State& state) {
   for (auto _ : state) {
     const Clock passes;
     for (int k = 0; k < kPasses; ++k) {
-      filter->run(*model, context, filtered);
-      smoother->run(*model, filtered, context, smoothed);
-      benchmark::DoNotOptimize(smoothed.smoothed_mean[0].data());
+      kernel.pass();
+      benchmark::DoNotOptimize(kernel.smoothed().smoothed_mean[0].data());
     }
     pass_wall += passes.wall_seconds() / kPasses;
     pass_cpu += passes.cpu_seconds() / kPasses;

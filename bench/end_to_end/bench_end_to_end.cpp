@@ -21,12 +21,10 @@
 // and with --growth the summary graph at T = 10^4, 10^5, 10^6: time per decade (bound ≤ 10.5)
 // and bytes per epoch of the peak resident set.
 //
-//   bench_end_to_end [--epochs T] [--repetitions R] [--growth] [--only summary]
+//   bench_end_to_end [--epochs T] [--repetitions R] [--growth] [--only summary] [--estgraph PATH]
+// --estgraph: another build's executable for the process runs (e.g. the previous version, to
+// compare both under the same load); the kernel is always this build's.
 // Prints the load average first: timings on a loaded machine are not comparable.
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <fcntl.h>
 #include <time.h>
 
 #include <algorithm>
@@ -41,14 +39,10 @@
 #include <string>
 #include <vector>
 
+#include "../common/child_process.hpp"
+#include "../common/graph_pass.hpp"
 #include "../common/range_bearing_track.hpp"
-#include "estgraph/filter.hpp"
 #include "estgraph/framework/experiment_runner.hpp"
-#include "estgraph/model.hpp"
-#include "estgraph/smoother.hpp"
-#include "estgraph/source.hpp"
-
-extern char** environ;
 
 namespace fs = std::filesystem;
 namespace fw = estgraph::framework;
@@ -100,36 +94,25 @@ struct ProcessCost {
   long minor_faults = 0;                                  // of the fastest run
 };
 
+std::string estgraph_executable = ESTGRAPH_EXECUTABLE;
+
 /// `estgraph run graph --out <folder>/out -q`, the fastest of `repetitions`.
 ProcessCost run_process(const fs::path& graph, int repetitions) {
   ProcessCost best;
   const fs::path out = graph.parent_path() / ("out_" + graph.stem().string());
   for (int r = 0; r < repetitions; ++r) {
     fs::remove_all(out);  // this program's own results folder: a fresh one per run
-    const std::string executable = ESTGRAPH_EXECUTABLE;
-    std::vector<std::string> arguments = {executable, "run", graph.string(), "--out", out.string(), "-q"};
-    std::vector<char*> argv;
-    for (std::string& a : arguments) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
     const auto start = std::chrono::steady_clock::now();
-    pid_t pid = 0;
-    if (posix_spawn(&pid, executable.c_str(), &actions, nullptr, argv.data(), environ) != 0)
-      throw std::runtime_error("cannot start " + executable + ": " + std::strerror(errno));
-    posix_spawn_file_actions_destroy(&actions);
-    int status = 0;
-    rusage usage{};
-    if (wait4(pid, &status, 0, &usage) != pid) throw std::runtime_error("wait4 failed");
+    const bench::ChildOutcome child =
+        bench::run_child({estgraph_executable, "run", graph.string(), "--out", out.string(), "-q"});
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      throw std::runtime_error("estgraph run " + graph.string() + " failed (status " + std::to_string(status) + ")");
-    const double cpu = seconds(usage.ru_utime) + seconds(usage.ru_stime);
+    if (!child.succeeded())
+      throw std::runtime_error("estgraph run " + graph.string() + " failed (status " + std::to_string(child.status) + ")");
+    const double cpu = seconds(child.usage.ru_utime) + seconds(child.usage.ru_stime);
     if (wall < best.wall) {
       best.wall = wall;
-      best.max_rss = 1024.0 * static_cast<double>(usage.ru_maxrss);
-      best.minor_faults = usage.ru_minflt;
+      best.max_rss = 1024.0 * static_cast<double>(child.usage.ru_maxrss);
+      best.minor_faults = child.usage.ru_minflt;
     }
     best.cpu = std::min(best.cpu, cpu);
   }
@@ -150,29 +133,12 @@ struct KernelCost {
 
 /// filter.ukf + smoother.urts of the summary graph over its data, storage reused.
 KernelCost run_kernel(const fs::path& graph_file) {
-  const fw::ValidatedGraph graph = fw::load_graph(graph_file, {}, {ESTGRAPH_BUILD_PLUGIN_DIR});
-  auto node = [&](const char* name) -> const fw::ResolvedNode& {
-    return graph.nodes[static_cast<std::size_t>(graph.index_of(name))];
-  };
-  estgraph::NullReporter reporter;
-  estgraph::RunContext context;
-  context.reporter = &reporter;
-  context.node = "bench";
-  const auto source = node("data").library->create_as<estgraph::Source>(node("data").parameters);
-  const auto model = node("model").library->create_as<estgraph::Model>(node("model").parameters);
-  model->bind(source->generate(context));
-  const auto filter = node("filter").library->create_as<estgraph::Filter>(node("filter").parameters);
-  const auto smoother = node("smoother").library->create_as<estgraph::Smoother>(node("smoother").parameters);
-  estgraph::FilterResult filtered;
-  estgraph::SmootherResult smoothed;
-  filter->run(*model, context, filtered);  // sizes the storage
-  smoother->run(*model, filtered, context, smoothed);
+  bench::GraphPass kernel(fw::load_graph(graph_file, {}, {ESTGRAPH_BUILD_PLUGIN_DIR}));
   KernelCost best;
   for (int k = 0; k < kKernelPasses; ++k) {
     const auto start = std::chrono::steady_clock::now();
     const double cpu = thread_cpu_seconds();
-    filter->run(*model, context, filtered);
-    smoother->run(*model, filtered, context, smoothed);
+    kernel.pass();
     best.cpu = std::min(best.cpu, thread_cpu_seconds() - cpu);
     best.wall = std::min(best.wall, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
@@ -211,8 +177,10 @@ int main(int argc, char** argv) {
     else if (a == "--repetitions" && i + 1 < argc) repetitions = std::atoi(argv[++i]);
     else if (a == "--growth") growth = true;
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
+    else if (a == "--estgraph" && i + 1 < argc) estgraph_executable = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--epochs T] [--repetitions R] [--growth] [--only VARIANT]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--epochs T] [--repetitions R] [--growth] [--only VARIANT] [--estgraph PATH]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -223,7 +191,7 @@ int main(int argc, char** argv) {
   try {
     const fs::path root = fs::temp_directory_path() / "estgraph_bench_end_to_end";
     fs::remove_all(root);  // this program's own scratch folder
-    std::printf("load average (1, 5, 15 min): %s\n", load_average().c_str());
+    std::printf("load average (1, 5, 15 min): %s\nestgraph: %s\n", load_average().c_str(), estgraph_executable.c_str());
     const fs::path small = prepare(root, kSmallEpochs);
     const fs::path big = prepare(root, epochs);
 

@@ -12,21 +12,13 @@
 // grows with T.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "../../bench/common/child_process.hpp"
 #include "../../bench/common/range_bearing_track.hpp"
-
-extern char** environ;
 
 namespace fs = std::filesystem;
 
@@ -45,35 +37,17 @@ double peak_resident_bytes(const fs::path& root, int epochs) {
                                        << "  metrics:  { plugin: sink.summary_metrics }\n"
                                           "edges:\n  - data -> model -> filter -> smoother -> metrics\n"
                                           "  - filter -> metrics\n";
-  std::vector<std::string> arguments = {ESTGRAPH_EXECUTABLE, "run", (folder / "graph.yaml").string(), "--out",
-                                        (folder / "out").string(), "-q", "--plugin-path", ESTGRAPH_BUILD_PLUGIN_DIR};
-  std::vector<char*> argv;
-  for (std::string& a : arguments) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  const int started = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (started != 0) {
-    ADD_FAILURE() << "cannot start " << argv[0] << ": " << std::strerror(started);
-    return 0;
-  }
-  int status = 0;
-  rusage usage{};
-  if (wait4(pid, &status, 0, &usage) != pid) {
-    ADD_FAILURE() << "wait4: " << std::strerror(errno);
-    return 0;
-  }
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "estgraph run failed at T = " << epochs;
+  const bench::ChildOutcome child =
+      bench::run_child({ESTGRAPH_EXECUTABLE, "run", (folder / "graph.yaml").string(), "--out", (folder / "out").string(),
+                        "-q", "--plugin-path", ESTGRAPH_BUILD_PLUGIN_DIR});
+  EXPECT_TRUE(child.succeeded()) << "estgraph run failed at T = " << epochs;
   fs::remove_all(folder);  // written by this test
-  return 1024.0 * static_cast<double>(usage.ru_maxrss);
+  return 1024.0 * static_cast<double>(child.usage.ru_maxrss);
 }
 
 TEST(EndToEndMemory, PeakResidentSetGrowsLinearlyWithBoundedBytesPerEpoch) {
-  // A spawned child starts in this process's memory and inherits its peak in ru_maxrss (exec
-  // keeps the high-water mark): this test process stays far below the runs' peaks.
+  // A child's ru_maxrss is at least this process's peak (child_process.hpp): this test process
+  // stays far below the runs' peaks.
   const fs::path root = fs::path(ESTGRAPH_TEST_WORK_DIR) / "end_to_end_memory";
   fs::remove_all(root);  // this test's own scratch folder
   const int small = 20000, middle = 60000, large = 100000;

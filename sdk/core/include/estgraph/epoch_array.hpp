@@ -11,7 +11,7 @@
 ///
 /// Bind an entry with `auto` (`auto P = result.filtered_covariance[t];`, a Map): a
 /// `const Eigen::MatrixXd&` would bind to a temporary copy. Copying an array copies its values.
-/// Blocks of several MiB are backed by transparent huge pages where the system offers them
+/// Blocks from 2 MiB on are backed by transparent huge pages where the system offers them
 /// (Linux madvise), so that filling a 10^6-epoch result takes few page faults.
 
 #include <Eigen/Core>
