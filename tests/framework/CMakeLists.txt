@@ -78,3 +78,5 @@ estgraph_framework_test(test_end_to_end_memory end_to_end_memory_test.cpp)
 foreach(plugin source_csv_measurements model_range_bearing filter_ukf smoother_urts sink_summary_metrics)
   add_dependencies(test_end_to_end_memory ${plugin})
 endforeach()
+# The SDK's contiguous per-epoch result storage.
+estgraph_framework_test(test_epoch_array epoch_array_test.cpp)
