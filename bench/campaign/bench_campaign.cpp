@@ -25,9 +25,10 @@
 #include "estgraph/filter.hpp"
 #include "estgraph/framework/experiment_runner.hpp"
 #include "estgraph/model.hpp"
-#include "estgraph/random.hpp"
 #include "estgraph/smoother.hpp"
 #include "estgraph/source.hpp"
+#include "../common/graph_pass.hpp"
+#include "../common/range_bearing_track.hpp"
 
 namespace fs = std::filesystem;
 namespace fw = estgraph::framework;
@@ -36,51 +37,15 @@ namespace {
 
 constexpr int kRuns = 100;
 
-/// A nearly constant-velocity target seen by a range-bearing sensor at the origin (the
-/// noise levels of configs/examples/range_bearing_csv.yaml); epoch 0 carries only the truth.
-void write_track(const fs::path& file, int epochs) {
-  estgraph::Random random(424242);
-  std::ofstream out(file);
-  out.precision(17);
-  out << "time,range,bearing,px,py,vx,vy\n";
-  double px = 1000, py = 1000, vx = 10, vy = -5;
-  for (int t = 0; t <= epochs; ++t) {
-    if (t > 0) {
-      vx += 0.3 * random.normal();
-      vy += 0.3 * random.normal();
-      px += vx;
-      py += vy;
-      out << t << "," << std::hypot(px, py) + 5.0 * random.normal() << ","
-          << std::atan2(py, px) + 0.005 * random.normal();
-    } else {
-      out << t << ",,";
-    }
-    out << "," << px << "," << py << "," << vx << "," << vy << "\n";
-  }
-}
-
 fs::path write_graph(const fs::path& folder, int epochs, bool sink) {
   fs::create_directories(folder);
-  write_track(folder / "track.csv", epochs);
+  bench::write_range_bearing_track(folder / "track.csv", epochs);
   const fs::path graph = folder / "campaign.yaml";
   std::ofstream(graph) << R"(estgraph: 1
 name: bench_campaign
 nodes:
-  data:
-    plugin: source.csv_measurements
-    params: { path: track.csv, measurement_columns: [range, bearing], truth_columns: [px, py, vx, vy] }
-  model:
-    plugin: model.range_bearing
-    params:
-      sensor_positions: [[0, 0]]
-      range_sigma: 5.0
-      bearing_sigma: 0.005
-      acceleration_psd: 0.1
-      initial_mean: [1000, 1000, 10, -5]
-      initial_covariance: [100, 100, 10, 10]
-  filter:   { plugin: filter.ukf }
-  smoother: { plugin: smoother.urts }
-)" << (sink ? R"(  metrics:  { plugin: sink.summary_metrics }
+)" << bench::range_bearing_graph_nodes()
+                      << (sink ? R"(  metrics:  { plugin: sink.summary_metrics }
 edges:
   - data -> model -> filter -> smoother -> metrics
   - filter -> metrics
@@ -113,24 +78,8 @@ void CampaignPerRunVsPass(benchmark::State& state) {
   const fs::path folder = fs::temp_directory_path() /
                           ("estgraph_bench_campaign_" + std::to_string(epochs) + (sink ? "_sink" : ""));
   const fw::ValidatedGraph graph = fw::load_graph(write_graph(folder, epochs, sink), {}, {ESTGRAPH_BUILD_PLUGIN_DIR});
-  auto node = [&](const char* name) -> const fw::ResolvedNode& {
-    return graph.nodes[static_cast<std::size_t>(graph.index_of(name))];
-  };
-
   // The pass: the graph's own plugins and parameters, bound to the data the source reads.
-  estgraph::NullReporter reporter;
-  estgraph::RunContext context;
-  context.reporter = &reporter;
-  context.node = "bench";
-  const auto source = node("data").library->create_as<estgraph::Source>(node("data").parameters);
-  const auto model = node("model").library->create_as<estgraph::Model>(node("model").parameters);
-  model->bind(source->generate(context));
-  const auto filter = node("filter").library->create_as<estgraph::Filter>(node("filter").parameters);
-  const auto smoother = node("smoother").library->create_as<estgraph::Smoother>(node("smoother").parameters);
-  estgraph::FilterResult filtered;
-  estgraph::SmootherResult smoothed;
-  filter->run(*model, context, filtered);  // sizes the storage
-  smoother->run(*model, filtered, context, smoothed);
+  bench::GraphPass kernel(graph);
 
   fw::RunOptions options;
   options.quiet = true;
@@ -138,9 +87,8 @@ void CampaignPerRunVsPass(benchmark::State& state) {
   for (auto _ : state) {
     const Clock passes;
     for (int k = 0; k < kPasses; ++k) {
-      filter->run(*model, context, filtered);
-      smoother->run(*model, filtered, context, smoothed);
-      benchmark::DoNotOptimize(smoothed.smoothed_mean[0].data());
+      kernel.pass();
+      benchmark::DoNotOptimize(kernel.smoothed().smoothed_mean[0].data());
     }
     pass_wall += passes.wall_seconds() / kPasses;
     pass_cpu += passes.cpu_seconds() / kPasses;
