@@ -505,9 +505,9 @@ TEST(Cli, MaxMemoryNeedsIsolateAndAPositiveSize) {
   // A limit too small for the run fails the run, named, not the host; a large one changes nothing.
   // Not under AddressSanitizer: its shadow memory alone is terabytes of address space, so any
   // RLIMIT_AS fails every allocation, and its allocator aborts instead of throwing bad_alloc.
-  // The run must need more than the worker can still get under RLIMIT_AS: the 64 MiB arena a
-  // worker thread reserved before the limit grows without new address space (T = 300 000: the
-  // filter's result storage, contiguous per quantity, is what no longer fits).
+  // The run must need more than the worker can still get under RLIMIT_AS: the free room of the
+  // heap it inherited grows without new address space (T = 300 000: the filter's result
+  // storage, contiguous per quantity, is what no longer fits).
   const std::string big = " --runs 2 --isolate --set data.epochs=300000 -q";
   const CliResult tight = estgraph("run toy_chain.yaml " + good() + " " + out("max_memory") + big + " --max-memory 1");
   EXPECT_EQ(tight.exit_code, 1) << tight.output;  // every run failed
