@@ -3,7 +3,7 @@
 //   estgraph describe <plugin>
 //   estgraph validate <graph.yaml> [--set node.param=value]...
 //   estgraph run <graph.yaml> [--out DIR] [--runs N] [--threads N] [--seed S] [--set ...]... [--quiet]
-//                [--fail-fast] [--isolate [--max-memory MIB]]
+//                [--fail-fast] [--isolate [--max-memory MIB]] [--profile]
 // A run writes its results folder beside DIR and replaces DIR only when it completes, and only
 // if DIR is absent, empty or estgraph's own (staged_results_folder.hpp); there is no --force,
 // since estgraph never deletes what it did not write.
@@ -189,6 +189,7 @@ struct RunArguments {
   bool quiet = false;
   bool fail_fast = false;
   bool isolate = false;
+  bool profile = false;
   std::optional<long long> max_memory_mib;
 };
 
@@ -212,6 +213,7 @@ int command_run(const std::vector<std::string>& plugin_paths, const RunArguments
   options.quiet = a.quiet;
   options.fail_fast = a.fail_fast;
   options.isolate = a.isolate;
+  options.profile = a.profile;
   options.max_memory_mib = a.max_memory_mib;
   options.cancel = &g_cancel;
   std::signal(SIGINT, on_interrupt);
@@ -227,6 +229,7 @@ int command_run(const std::vector<std::string>& plugin_paths, const RunArguments
     if (!a.quiet)
       std::cout << "wrote " << result.output_directory.string() << ": " << result.runs_completed << " run"
                 << (result.runs_completed == 1 ? "" : "s") << " in " << wall_time(result.wall_time_seconds) << "\n";
+    if (!a.quiet && a.profile) std::cout << fw::profile_table(result.profile, result.runs_completed);
     if (!result.failures.empty()) {
       // Last line, also with --quiet: the campaign's result is incomplete.
       std::cout.flush();
@@ -297,6 +300,9 @@ int main(int argc, char** argv) {
                 "run, go on, exit 3)");
   run->add_flag("--isolate", run_arguments.isolate,
                 "Run each run in a forked worker process: a crash (signal, exit(), memory limit) fails that run only");
+  run->add_flag("--profile", run_arguments.profile,
+                "Time every node call and the phases plugins mark: profile.csv in the results folder, a table at "
+                "the end (not with --quiet); docs/profiling.md");
   long long max_memory = 0;
   CLI::Option* max_memory_option =
       run->add_option("--max-memory", max_memory, "With --isolate: address-space limit per worker, MiB (RLIMIT_AS)")

@@ -8,11 +8,13 @@
 #include <exception>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "estgraph/filter.hpp"
 #include "estgraph/learner.hpp"
 #include "estgraph/model.hpp"
+#include "estgraph/phase_timer.hpp"
 #include "estgraph/random.hpp"
 #include "estgraph/sink.hpp"
 #include "estgraph/smoother.hpp"
@@ -320,6 +322,12 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics, std::ve
   fs::create_directories(run_directory, ec);
   if (ec) throw RunError(job_prefix(point, run) + "cannot create " + run_directory.string() + ": " + ec.message(), run, "");
 
+  // --profile (run_profile.hpp): every node call timed, phases recorded on this thread.
+  const double run_start = RunProfiler::now();
+  std::optional<RunProfiler> profiler;
+  if (options_.profile) profiler.emplace();
+  RunProfiler* const profiling = profiler ? &*profiler : nullptr;
+
   out.resize(g_.nodes.size());
   for (NodeOutput& o : out) o.start_run();
   auto context_for = [&](int node) {
@@ -344,6 +352,7 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics, std::ve
     if (channel != nullptr) channel->node_started(i);
     const RunContext context = context_for(i);
     guarded(point, run, node, [&] {
+      RunProfiler::NodeCall timed(profiling, i);
       switch (node.kind) {
         case PluginKind::Source: {
           std::shared_ptr<Source> source = source_for(i, point);
@@ -396,14 +405,17 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics, std::ve
           const int f = filter_of(i), s = smoother_of(i), m = model_of(f);
           const ResolvedNode& model_node = g_.nodes[static_cast<std::size_t>(m)];
           const ResolvedNode& filter_node = g_.nodes[static_cast<std::size_t>(f)];
+          PhaseTimer bind_phase("model bind");
           o.learner_model = model_node.library->create_as<Model>(params(m));
           o.data = out[static_cast<std::size_t>(m)].data;
           o.learner_model->bind(o.data);
+          bind_phase.stop();
           std::shared_ptr<Filter> filter = filter_node.library->create_as<Filter>(params(f));
           std::shared_ptr<Smoother> smoother;
           if (s >= 0) smoother = g_.nodes[static_cast<std::size_t>(s)].library->create_as<Smoother>(params(s));
           std::shared_ptr<Learner> learner = node.library->create_as<Learner>(params(i));
           try {
+            const PhaseTimer learn_phase("learn");
             learner->run(*o.learner_model, *filter, smoother.get(), context, o.learner);
           } catch (const CapabilityError& e) {
             // The learner names itself; only the host knows which model node it was given.
@@ -411,9 +423,12 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics, std::ve
                                   model_node.library->name() + ")");
           }
           // Results at Θ̂ for the learner's sinks (ChainResult).
+          PhaseTimer filter_phase("filter at estimate");
           filter->run(*o.learner_model, context_for(f), o.learner_filter);
           check_filter_result(*o.learner_model, o.learner_filter);
+          filter_phase.stop();
           if (smoother) {
+            const PhaseTimer smoother_phase("smoother at estimate");
             smoother->run(*o.learner_model, o.learner_filter, context_for(s), o.learner_smoother);
             check_smoother_result(*o.learner_model, o.learner_smoother);
           }
@@ -438,6 +453,7 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics, std::ve
           break;
         }
       }
+      timed.end();
     });
     o.executed = true;
   }
@@ -449,6 +465,7 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics, std::ve
     std::lock_guard<std::mutex> lock(callback_mutex_);
     options_.on_run(run, chains);
   }
+  if (profiler) reporter.keep_profile(profiler->finish(RunProfiler::now() - run_start));
 }
 
 void emit_value(YAML::Emitter& e, const Value& v) {
@@ -656,6 +673,7 @@ void Campaign::take_isolated_outcome(IsolatedRunOutcome& outcome, RunReporter& r
     case IsolatedRunOutcome::Status::Completed:
       metrics = std::move(outcome.metrics);
       reporter.restore(outcome.warnings, outcome.counters);
+      if (outcome.profile) reporter.keep_profile(std::move(*outcome.profile));
       return;
     case IsolatedRunOutcome::Status::Threw: {
       const bool out_of_memory = outcome.message.find("std::bad_alloc") != std::string::npos;
@@ -760,8 +778,10 @@ void Campaign::execute(ExperimentResult& result) {
   int next_to_merge = 0;
   std::map<std::pair<std::string, std::string>, std::pair<std::size_t, int>> warning_counts;  // -> (first seen, runs)
   std::vector<std::pair<std::string, std::string>> warning_order;
+  std::vector<RunProfile> profiles;  // --profile: completed runs, in job order
   auto merge = [&](const RunReporter& reporter) {
     ++result.runs_completed;
+    if (reporter.profile()) profiles.push_back(*reporter.profile());
     for (const auto& [name, value] : reporter.counters()) result.counters[name] += value;
     for (const auto& w : reporter.warnings()) {
       auto [it, inserted] = warning_counts.try_emplace(w, warning_order.size(), 0);
@@ -990,6 +1010,15 @@ void Campaign::execute(ExperimentResult& result) {
   write_text_file(root_ / "metrics.csv", metrics_csv(all_rows, sweep_parameter));
   if (!result.failures.empty()) write_text_file(root_ / "failed_runs.csv", failed_runs_csv(result.failures, g_.sweep.has_value()));
   write_text_file(root_ / "summary.json", summary_json(result, 0, jobs_));
+  if (options_.profile) {
+    std::vector<std::string> names, plugins;
+    for (const ResolvedNode& n : g_.nodes) {
+      names.push_back(n.name);
+      plugins.push_back(n.library->name());
+    }
+    result.profile = summarize_profiles(profiles, names, plugins);
+    write_text_file(root_ / "profile.csv", profile_csv(result.profile));
+  }
 
   display.finish("");
   if (!options_.quiet)

@@ -23,7 +23,7 @@ namespace {
 // the bytes; numbers their native bytes (same machine, same binary).
 constexpr char kJobStarted = 'J';   // int32 job
 constexpr char kNodeStarted = 'N';  // int32 node
-constexpr char kCompleted = 'R';    // metrics, warnings, counters
+constexpr char kCompleted = 'R';    // metrics, warnings, counters, profile (flag byte, then RunProfile)
 constexpr char kThrew = 'F';        // int32 run, string node, string message
 
 void put_u32(std::string& out, std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
@@ -97,7 +97,43 @@ std::string encode_completed(const Metrics& metrics, const RunReporter& reporter
     put_string(out, message);
   }
   put_numbers(out, reporter.counters());
+  const std::optional<RunProfile>& profile = reporter.profile();
+  out += profile ? '\1' : '\0';
+  if (profile) {
+    put_double(out, profile->run_seconds);
+    put_u32(out, static_cast<std::uint32_t>(profile->samples.size()));
+    for (const ProfileSample& sample : profile->samples) {
+      const std::int32_t node = sample.node;
+      const std::int64_t calls = sample.calls;
+      out.append(reinterpret_cast<const char*>(&node), sizeof node);
+      put_string(out, sample.phase);
+      out.append(reinterpret_cast<const char*>(&calls), sizeof calls);
+      put_double(out, sample.seconds);
+    }
+  }
   return out;
+}
+
+bool get_profile(Reader& in, std::optional<RunProfile>& profile) {
+  char present = 0;
+  if (!in.get(&present, 1)) return false;
+  if (present == 0) return true;
+  RunProfile p;
+  std::uint32_t count = 0;
+  if (!in.get(&p.run_seconds, sizeof p.run_seconds) || !in.get(&count, sizeof count)) return false;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    ProfileSample sample;
+    std::int32_t node = -1;
+    std::int64_t calls = 0;
+    if (!in.get(&node, sizeof node) || !in.get_string(sample.phase) || !in.get(&calls, sizeof calls) ||
+        !in.get(&sample.seconds, sizeof sample.seconds))
+      return false;
+    sample.node = node;
+    sample.calls = calls;
+    p.samples.push_back(std::move(sample));
+  }
+  profile = std::move(p);
+  return true;
 }
 
 std::string encode_threw(int run, const std::string& node, const std::string& message) {
@@ -136,7 +172,7 @@ bool decode(const std::string& data, std::vector<IsolatedRunOutcome>& outcomes) 
         if (!in.get_string(w.first) || !in.get_string(w.second)) return false;
         outcome.warnings.push_back(std::move(w));
       }
-      if (!get_numbers(in, outcome.counters)) return false;
+      if (!get_numbers(in, outcome.counters) || !get_profile(in, outcome.profile)) return false;
       outcome.status = IsolatedRunOutcome::Status::Completed;
     } else if (tag == kThrew) {
       std::int32_t run = -1;

@@ -16,6 +16,7 @@
 #include "estgraph/navigation/ins_navigation_error.hpp"
 #include "estgraph/navigation/pseudorange_measurement.hpp"
 #include "estgraph/navigation/strapdown_mechanization.hpp"
+#include "estgraph/phase_timer.hpp"
 
 namespace estgraph::plugins {
 
@@ -142,7 +143,9 @@ void TightInsGpsModel::bind(DataSetPtr data) {
   data_.reset();
   epoch_count_ = 0;
   if (!data) throw DataError("node '" + node_ + "' (model.tight_ins_gps): bind() got no data set");
+  PhaseTimer read_phase("read");  // run profile (phase_timer.hpp)
   read(*data);
+  read_phase.stop();
   Eigen::VectorXd theta_reference = nominal_bias_;
   if (start_from_alignment_) {
     const std::optional<Eigen::Vector3d> b_g = vector3_attribute(*data, "alignment.gyro_bias");
@@ -191,10 +194,15 @@ void TightInsGpsModel::relinearize(const Eigen::VectorXd& theta_reference) {
 }
 
 void TightInsGpsModel::linearize(const DataSetPtr& data, const Eigen::VectorXd& theta_reference) {
+  // Phases of the run profile: the linearizer's "mechanisation" and "discretisation" (unless
+  // the process's cache had this linearisation), then these two.
   std::shared_ptr<const nav::InsLinearization> linearization = linearizer_.linearize(data, theta_reference);
+  PhaseTimer apply_phase("epoch matrices");
   apply(*linearization, theta_reference);
+  apply_phase.stop();
   linearization_ = std::move(linearization);
   linearization_point_ = theta_reference;
+  const PhaseTimer truth_phase("truth");
   truth();
 }
 

@@ -16,6 +16,7 @@
 #include "estgraph/navigation/imu_simulator.hpp"
 #include "estgraph/navigation/ins_data_set.hpp"
 #include "estgraph/navigation/trajectory_generator.hpp"
+#include "estgraph/phase_timer.hpp"
 #include "estgraph/random.hpp"
 #include "yaml_node_value.hpp"
 
@@ -242,6 +243,7 @@ std::shared_ptr<const InsGnssSimulatorSource::Truth> InsGnssSimulatorSource::tru
   std::call_once(truth_once_, [this] {
     const TruthKey key(canonical_file_, content_hash_, scenario_.imu_rate_hz, static_cast<int>(scenario_.imu_kind));
     truth_ = truth_cache().get(key, [this] {
+      const PhaseTimer phase("truth");  // run profile (phase_timer.hpp): once per process
       Truth t;
       std::optional<nav::TrajectoryGenerator> generator;
       if (!scenario_.recorded_trajectory)
@@ -281,11 +283,13 @@ DataSetPtr InsGnssSimulatorSource::generate(const RunContext& context) {
   data->time_scale = "s";
   data->initial_time = scenario_.start.time;
 
+  PhaseTimer imu_phase("imu noise");
   Random random(context.seed);
   const nav::ImuErrorModel errors(scenario_.imu_errors);
   nav::ImuBiasHistory biases;
   const nav::ImuSeries measured = errors.apply(t.imu, random, &biases);
   data->series[nav::ins_data::kImuSeries] = measured.to_table();
+  imu_phase.stop();
   data->series[nav::ins_data::kTrueImuSeries] = t.imu_table;
   data->series[nav::ins_data::kTrajectorySeries] = t.trajectory;
   if (scenario_.imu_errors.has_random_walk()) {
@@ -341,8 +345,10 @@ DataSetPtr InsGnssSimulatorSource::generate(const RunContext& context) {
   if (gnss_) {
     // Its own stream, so the IMU errors of a seed do not change when GNSS settings do; the
     // noise-free geometry of these epochs is the shared one.
+    PhaseTimer gnss_phase("gnss noise");
     Random gnss_random(Random::derive(context.seed, Random::hash("gnss")));
     gnss_->apply(*data, gnss_random, *t.gnss);
+    gnss_phase.stop();
     if (!coverage_warning_.empty()) context.warning(coverage_warning_);
     bool any = false;
     for (std::size_t k = 1; k < t.gnss->epochs.size() && !any; ++k) any = !t.gnss->epochs[k].satellites.empty();

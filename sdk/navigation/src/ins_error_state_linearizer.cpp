@@ -3,6 +3,7 @@
 #include "estgraph/navigation/earth_model.hpp"
 #include "estgraph/navigation/ins_data_set.hpp"
 #include "estgraph/navigation/strapdown_mechanization.hpp"
+#include "estgraph/phase_timer.hpp"
 
 namespace estgraph::navigation {
 
@@ -37,6 +38,7 @@ std::shared_ptr<const InsLinearization> InsErrorStateLinearizer::linearize(const
 
 void InsErrorStateLinearizer::compute(const Eigen::VectorXd& theta_reference, InsLinearization& linearization) const {
   LinearizationWorkspace& w = workspace();
+  PhaseTimer mechanisation_phase("mechanisation");  // run profile (phase_timer.hpp)
   // The measured IMU minus Θ_ref (rates: b per sample; increments: b Δt per interval, row 0
   // stays zero).
   const Eigen::Vector3d b_a = theta_reference.head<3>();
@@ -64,7 +66,9 @@ void InsErrorStateLinearizer::compute(const Eigen::VectorXd& theta_reference, In
   }
   const StrapdownMechanization mechanization;
   mechanization.run(imu, initial_, w.nominal);
+  mechanisation_phase.stop();
 
+  const PhaseTimer discretisation_phase("discretisation");
   w.discretizer.run(w.nominal, times_, noise_, linearization.intervals);
   const std::size_t T = times_.size() - 1;
   linearization.ins_at_epochs.resize(T + 1);

@@ -35,6 +35,7 @@
 #include "estgraph/error.hpp"
 #include "estgraph/framework/graph_validation.hpp"
 #include "estgraph/framework/run_failure.hpp"
+#include "estgraph/framework/run_profile.hpp"
 #include "estgraph/sink.hpp"
 
 namespace estgraph::framework {
@@ -57,6 +58,9 @@ struct RunOptions {
   /// With isolate: the most address space a worker may use, MiB (setrlimit RLIMIT_AS; the
   /// inherited host and plugins count). Refused without isolate.
   std::optional<long long> max_memory_mib;
+  /// Time every node call of every run and the phases plugins mark (estgraph/phase_timer.hpp):
+  /// profile.csv in the results folder and ExperimentResult::profile (docs/profiling.md).
+  bool profile = false;
   /// Called once per completed run (serialized, from the worker thread) with every node's
   /// results, indexed like the graph's nodes; the pointers are valid during the call only.
   /// Not with isolate (the results live in the worker process).
@@ -84,6 +88,8 @@ struct ExperimentResult {
   std::vector<std::string> warnings;
   std::map<std::string, double> counters;       ///< "node.counter" summed over runs
   double wall_time_seconds = 0.0;
+  /// With RunOptions::profile: the rows of profile.csv over the completed runs (run_profile.hpp).
+  std::vector<ProfileRow> profile;
 };
 
 /// A plugin failed during a run (or while summarizing the campaign).

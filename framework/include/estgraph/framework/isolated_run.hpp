@@ -3,7 +3,8 @@
 /// Crash isolation (--isolate): a batch of runs in a forked worker process. The worker inherits the
 /// validated graph and the loaded plugins (fork() copies them), runs the run, writes the run's
 /// own files into the results folder as usual, and sends back through a pipe what the parent
-/// needs for the campaign: each run's metrics (as their bits), warnings and counters, as soon as
+/// needs for the campaign: each run's metrics (as their bits), warnings, counters and profile
+/// (--profile, run_profile.hpp), as soon as
 /// the run ends. Before each run it sends the run's job index and before each node the node's
 /// index, so that when the worker dies (a signal, exit(), a memory limit) the parent knows which
 /// run and node were running; the runs after it go to a new worker. A batch amortizes fork(),
@@ -18,6 +19,7 @@
 #include <cstddef>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +46,7 @@ struct IsolatedRunOutcome {
   Metrics metrics;                                              ///< Completed
   std::vector<std::pair<std::string, std::string>> warnings;    ///< Completed: (node, message)
   std::map<std::string, double> counters;                       ///< Completed: "node.counter" -> sum
+  std::optional<RunProfile> profile;                            ///< Completed, with --profile
   int last_node = -1;        ///< the node announced last (-1: none yet)
   std::string message;       ///< Threw: what(); Died: "killed by signal 11 (SIGSEGV)" / "exited with status 3"
   std::string error_node;    ///< Threw: RunError::node() ("" for other exceptions)

@@ -10,6 +10,7 @@
 #include "estgraph/output_file.hpp"
 #include "estgraph/parameter_schema.hpp"
 #include "estgraph/parameters.hpp"
+#include "estgraph/phase_timer.hpp"
 #include "estgraph/plugin.hpp"
 #include "estgraph/random.hpp"
 #include "estgraph/run_context.hpp"
