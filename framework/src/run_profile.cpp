@@ -79,14 +79,12 @@ int RunProfiler::find_or_add(int node, int parent, const char* name) {
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     const Entry& e = entries_[i];
     if (e.node != node || e.parent != parent) continue;
-    if (e.name == name || (e.name != nullptr && name != nullptr && std::strcmp(e.name, name) == 0))
-      return static_cast<int>(i);
+    if (name == nullptr ? e.name.empty() : e.name == name) return static_cast<int>(i);
   }
-  Entry e;
+  Entry& e = entries_.emplace_back();
   e.node = node;
   e.parent = parent;
-  e.name = name;
-  entries_.push_back(e);
+  if (name != nullptr) e.name = name;
   return static_cast<int>(entries_.size() - 1);
 }
 
@@ -120,9 +118,9 @@ RunProfile RunProfiler::finish(double run_seconds) const {
   profile.samples.reserve(entries_.size());
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     const Entry& e = entries_[i];
-    if (e.name != nullptr) {
+    if (e.parent >= 0) {
       const std::string& parent = paths[static_cast<std::size_t>(e.parent)];
-      paths[i] = parent.empty() ? std::string(e.name) : parent + "/" + e.name;
+      paths[i] = parent.empty() ? e.name : parent + "/" + e.name;
     }
     profile.samples.push_back(ProfileSample{e.node, paths[i], e.calls, e.seconds});
   }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -318,6 +319,35 @@ TEST(Cli, ThrowingPluginIsReportedByNameAndTheHostSurvives) {
   expect_invalid("throwing_constructor.yaml",
                  "^throwing_constructor\\.yaml:6:10: error: node 'kf' \\(filter\\.throwing 6\\.6\\.6\\) could not be "
                  "created: deliberate failure");
+}
+
+TEST(Cli, ProfilePrintsItsTableUnlessQuietAndWritesProfileCsv) {
+  for (const std::string extra : {"", " --isolate"}) {
+    const CliResult r = estgraph("run profiled.yaml " + good() + " " + fresh_out("profiled") + " --profile" + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_OUTPUT(r, "^wrote /\\S+/profiled: 4 runs in [0-9.]+ s\n"
+                     "run profile over 4 runs \\(per run: median, p90; share of the runs' time; all in profile\\.csv\\):\n"
+                     " +node / phase +median ms +p90 ms +share\n"
+                     "  data \\(source\\.toy_random\\) +[0-9.]+ +[0-9.]+ +[0-9.]+%\n");
+    EXPECT_OUTPUT(r, "\n  kf \\(filter\\.phased_work\\) .*\n    outer .*\n      inner .*\n  csv ");
+    EXPECT_OUTPUT(r, "\n  \\(run\\) +[0-9.]+ +[0-9.]+ +100\\.0%\n$");
+    EXPECT_TRUE(fs::exists(kWork / "profiled" / "profile.csv"));
+  }
+  const CliResult quiet = estgraph("run profiled.yaml " + good() + " " + fresh_out("profiled") + " --profile -q");
+  EXPECT_EQ(quiet.exit_code, 0);
+  EXPECT_EQ(quiet.output, "");
+  EXPECT_EQ(std::count(std::istreambuf_iterator<char>(std::ifstream(kWork / "profiled" / "profile.csv").rdbuf()), {}, '\n'), 9);
+}
+
+TEST(Cli, ProfileRefusesABadPhaseNameInOneLine) {
+  const CliResult r = estgraph("run profiled.yaml " + good() + " " + fresh_out("bad_phase") +
+                               " --profile --fail-fast --runs 1 --set kf.phase_name=a/b");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_OUTPUT(r, "^error: run 0, node 'kf' \\(filter\\.phased_work 1\\.0\\.0\\): PhaseTimer: phase name 'a/b' is not "
+                   "valid \\(1 to 64 printable ASCII characters without '/', ',' or '\"'; estgraph/phase_timer\\.hpp\\) "
+                   "\\(/\\S+/bad_phase left as it was; partial results and error\\.txt in /\\S+/bad_phase\\.failed\\)\n$");
+  EXPECT_EQ(estgraph("run profiled.yaml " + good() + " " + fresh_out("bad_phase") + " -q --set kf.phase_name=a/b").exit_code, 0)
+      << "the name is only checked with --profile";
 }
 
 TEST(Cli, RefusesToOverwriteAForeignFolder) {

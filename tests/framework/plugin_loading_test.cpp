@@ -40,7 +40,7 @@ std::string load_error(const fs::path& file) {
 
 TEST(PluginRegistry, DiscoversTheGoodPluginsAndSkipsOtherLibraries) {
   fw::PluginRegistry registry({kPlugins / "good"});
-  const std::vector<std::string> expected = {"filter.throwing", "filter.toy_kalman", "filter.wrong_kind",
+  const std::vector<std::string> expected = {"filter.phased_work", "filter.throwing", "filter.toy_kalman", "filter.wrong_kind",
                                              "learner.toy_drift", "model.toy_random_walk", "sink.toy_csv",
                                              "source.toy_random"};
   EXPECT_EQ(registry.names(), expected);

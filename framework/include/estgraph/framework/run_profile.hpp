@@ -66,8 +66,8 @@ class RunProfiler final : public PhaseRecorder {
  private:
   struct Entry {
     int node = -1;
-    int parent = -1;            ///< -1: the node's call itself
-    const char* name = nullptr;  ///< nullptr for the node's call
+    int parent = -1;   ///< -1: the node's call itself
+    std::string name;  ///< the phase's own name, copied ("" for the node's call)
     std::int64_t calls = 0;
     double seconds = 0.0;
   };

@@ -24,8 +24,8 @@
 /// --profile each phase costs two clock reads and a short lookup; mark phases of at least
 /// microseconds (per bind, per pass), not per epoch.
 ///
-/// Names: a string literal (the pointer is kept until the node call returns), 1 to 64
-/// printable ASCII characters without '/', ',' or '"'. With --profile a name outside these
+/// Names: 1 to 64 printable ASCII characters without '/', ',' or '"' (the recorder copies a
+/// name the first time it sees it in a run; the pointer need not outlive the PhaseTimer). With --profile a name outside these
 /// rules fails the run with an error naming the node (the name is not checked otherwise).
 
 #include <chrono>
