@@ -20,15 +20,6 @@ namespace {
 constexpr int kInsStates = nav::InsErrorIndex::size;
 constexpr const char* kPlugin = "model.loose_ins_gps";
 
-void check_epoch_index(int t, int T, const char* what, bool allow_zero = false) {
-  if (t < (allow_zero ? 0 : 1) || t > T) {
-    std::ostringstream message;
-    message << kPlugin << ": " << what << " requested for epoch " << t << ", valid epochs are " << (allow_zero ? 0 : 1)
-            << ".." << T << (T == 0 ? " (is the model bound?)" : "");
-    throw DataError(message.str());
-  }
-}
-
 // ∂r_e/∂(L, λ, h) at p: columns (M + h)·north, (N + h) cos L·east, up (ECEF unit vectors).
 Eigen::Matrix3d position_jacobian(const nav::EarthModel& earth, const nav::GeodeticPosition& p) {
   const Eigen::Matrix3d C_n_e = earth.C_n_e(p.latitude, p.longitude);
@@ -77,7 +68,7 @@ PluginManifest LooseInsGpsModel::manifest() {
   return m;
 }
 
-LooseInsGpsModel::LooseInsGpsModel(const Parameters& params) : node_(params.node()) {
+LooseInsGpsModel::LooseInsGpsModel(const Parameters& params) : InsErrorStateModel(kPlugin), node_(params.node()) {
   accelerometer_noise_ = optional_real(params, "accelerometer_noise", false);
   gyro_noise_ = optional_real(params, "gyro_noise", false);
   if (params.has("lever_arm")) {
@@ -101,7 +92,7 @@ LooseInsGpsModel::LooseInsGpsModel(const Parameters& params) : node_(params.node
 
 void LooseInsGpsModel::bind(DataSetPtr data) {
   data_.reset();
-  epoch_count_ = 0;
+  epochs_.bind_count(0);
   if (!data) throw DataError("node '" + node_ + "' (" + kPlugin + "): bind() got no data set");
   read(*data);
   Eigen::VectorXd theta_reference = nominal_bias_;
@@ -114,8 +105,8 @@ void LooseInsGpsModel::bind(DataSetPtr data) {
   }
   linearize(data, theta_reference);
   data_ = std::move(data);
-  epoch_count_ = static_cast<int>(epochs_.size()) - 1;
-  update_offsets();
+  epochs_.bind_count(static_cast<int>(epochs_.storage().size()) - 1);
+  epochs_.update_offsets(theta_);
 }
 
 void LooseInsGpsModel::relinearize(const Eigen::VectorXd& theta_reference) {
@@ -133,7 +124,7 @@ void LooseInsGpsModel::relinearize(const Eigen::VectorXd& theta_reference) {
   } catch (const DataError& e) {
     throw DataError(at.str() + e.what() + " (the previous linearisation is kept)");
   }
-  update_offsets();
+  epochs_.update_offsets(theta_);
 }
 
 void LooseInsGpsModel::read(const DataSet& d) {
@@ -151,13 +142,13 @@ void LooseInsGpsModel::read(const DataSet& d) {
   times[0] = d.initial_time;
   for (int t = 1; t <= T; ++t) times[static_cast<std::size_t>(t)] = d.epoch(t).time;
   linearizer_.read(d, times, noise, what_);
-  scratch_ = Eigen::VectorXd::Zero(kStateDimension);
 
   const int n = kStateDimension;
-  epochs_.assign(static_cast<std::size_t>(T) + 1, Epoch());
-  epochs_[0].time = times[0];
+  std::vector<Epoch>& epochs = epochs_.storage();
+  epochs.assign(static_cast<std::size_t>(T) + 1, Epoch());
+  epochs[0].time = times[0];
   for (int t = 1; t <= T; ++t) {
-    Epoch& e = epochs_[static_cast<std::size_t>(t)];
+    Epoch& e = epochs[static_cast<std::size_t>(t)];
     e.time = times[static_cast<std::size_t>(t)];
     e.transition = Eigen::MatrixXd::Zero(n, n);
     e.parameter_matrix = Eigen::MatrixXd::Zero(n, kParameterDimension);
@@ -217,9 +208,10 @@ void LooseInsGpsModel::read(const DataSet& d) {
 void LooseInsGpsModel::linearize(const DataSetPtr& data, const Eigen::VectorXd& theta_reference) {
   std::shared_ptr<const nav::InsLinearization> linearization = linearizer_.linearize(data, theta_reference);
   const nav::EarthModel& earth = nav::EarthModel::wgs84();
-  for (std::size_t k = 1; k < epochs_.size(); ++k) {
+  std::vector<Epoch>& epochs = epochs_.storage();
+  for (std::size_t k = 1; k < epochs.size(); ++k) {
     const nav::DiscreteInsErrorModel& model = linearization->intervals[k - 1];
-    Epoch& e = epochs_[k];
+    Epoch& e = epochs[k];
     e.transition = model.transition;
     e.parameter_matrix = model.bias_input;
     e.known_input.noalias() = e.parameter_matrix * theta_reference;
@@ -230,15 +222,6 @@ void LooseInsGpsModel::linearize(const DataSetPtr& data, const Eigen::VectorXd& 
   }
   linearization_ = std::move(linearization);
   linearization_point_ = theta_reference;
-}
-
-void LooseInsGpsModel::update_offsets() {
-  Eigen::VectorXd& c_theta = scratch_;
-  for (std::size_t k = 1; k < epochs_.size(); ++k) {
-    Epoch& e = epochs_[k];
-    c_theta.noalias() = e.parameter_matrix * theta_;
-    e.offset = e.known_input - c_theta;
-  }
 }
 
 const std::vector<nav::NavigationState>& LooseInsGpsModel::ins_solution() const {
@@ -265,36 +248,11 @@ void LooseInsGpsModel::set_parameters(const Eigen::VectorXd& theta) {
                       std::to_string(theta.size()));
   if (!theta.allFinite()) throw NumericalError("node '" + node_ + "' (" + kPlugin + "): Theta has a non-finite entry");
   theta_ = theta;
-  update_offsets();
+  epochs_.update_offsets(theta_);
 }
-
-const LooseInsGpsModel::Epoch& LooseInsGpsModel::epoch(int t, const char* what) const {
-  check_epoch_index(t, epoch_count_, what);
-  return epochs_[static_cast<std::size_t>(t)];
-}
-
-double LooseInsGpsModel::epoch_time(int t) const {
-  check_epoch_index(t, epoch_count_, "epoch_time", true);
-  return epochs_[static_cast<std::size_t>(t)].time;
-}
-
-void LooseInsGpsModel::propagate(int t, const Eigen::Ref<const Eigen::MatrixXd>& x_previous,
-                                 Eigen::Ref<Eigen::MatrixXd> x_next) const {
-  const Epoch& e = epoch(t, "propagate");
-  x_next.noalias() = e.transition * x_previous;
-  x_next.colwise() += e.offset;
-}
-
-const Eigen::MatrixXd& LooseInsGpsModel::process_noise(int t) const { return epoch(t, "process_noise").noise; }
-
-int LooseInsGpsModel::measurement_dimension(int t) const {
-  return static_cast<int>(epoch(t, "measurement_dimension").y.size());
-}
-
-const Eigen::VectorXd& LooseInsGpsModel::measurement(int t) const { return epoch(t, "measurement").y; }
 
 void LooseInsGpsModel::measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y) const {
-  const Epoch& e = epoch(t, "measure");
+  const Epoch& e = epochs_.at(t, "measure");
   if (e.y.size() == 0) return;
   const nav::EarthModel& earth = nav::EarthModel::wgs84();
   constexpr int p = nav::InsErrorIndex::position;
@@ -305,24 +263,9 @@ void LooseInsGpsModel::measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& x
   }
 }
 
-const Eigen::MatrixXd& LooseInsGpsModel::measurement_noise(int t) const {
-  return epoch(t, "measurement_noise").measurement_noise;
-}
-
-const Eigen::MatrixXd& LooseInsGpsModel::transition_matrix(int t) const { return epoch(t, "transition_matrix").transition; }
-const Eigen::MatrixXd& LooseInsGpsModel::parameter_matrix(int t) const {
-  return epoch(t, "parameter_matrix").parameter_matrix;
-}
-const Eigen::VectorXd& LooseInsGpsModel::known_input(int t) const { return epoch(t, "known_input").known_input; }
-
-void LooseInsGpsModel::dynamics_jacobian(int t, const Eigen::Ref<const Eigen::VectorXd>&,
-                                         Eigen::Ref<Eigen::MatrixXd> F) const {
-  F = epoch(t, "dynamics_jacobian").transition;
-}
-
 void LooseInsGpsModel::measurement_jacobian(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
                                             Eigen::Ref<Eigen::MatrixXd> H) const {
-  const Epoch& e = epoch(t, "measurement_jacobian");
+  const Epoch& e = epochs_.at(t, "measurement_jacobian");
   if (e.y.size() == 0) return;
   constexpr int p = nav::InsErrorIndex::position;
   const nav::GeodeticPosition at{e.ins_position.latitude + x(p), e.ins_position.longitude + x(p + 1),

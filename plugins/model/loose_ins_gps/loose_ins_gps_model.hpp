@@ -36,17 +36,15 @@
 #include "estgraph/model.hpp"
 #include "estgraph/navigation/earth_model.hpp"
 #include "estgraph/navigation/ins_error_state_linearizer.hpp"
+#include "estgraph/navigation/ins_error_state_model.hpp"
+#include "estgraph/navigation/ins_model_epochs.hpp"
 #include "estgraph/navigation/ins_solution_model.hpp"
 #include "estgraph/navigation/navigation_state.hpp"
 #include "estgraph/plugin.hpp"
 
 namespace estgraph::plugins {
 
-class LooseInsGpsModel final : public Model,
-                               public LinearDynamics,
-                               public Jacobians,
-                               public Relinearization,
-                               public navigation::InsSolutionModel {
+class LooseInsGpsModel final : public navigation::InsErrorStateModel<navigation::InsModelEpoch> {
  public:
   static constexpr int kStateDimension = 9;
   static constexpr int kParameterDimension = 6;
@@ -64,32 +62,10 @@ class LooseInsGpsModel final : public Model,
   Eigen::VectorXd parameters() const override { return theta_; }
   void set_parameters(const Eigen::VectorXd& theta) override;
 
-  int epoch_count() const override { return epoch_count_; }
-  double epoch_time(int t) const override;
-
-  const Eigen::VectorXd& initial_mean() const override { return initial_mean_; }
-  const Eigen::MatrixXd& initial_covariance() const override { return initial_covariance_; }
-
-  void propagate(int t, const Eigen::Ref<const Eigen::MatrixXd>& x_previous,
-                 Eigen::Ref<Eigen::MatrixXd> x_next) const override;
-  const Eigen::MatrixXd& process_noise(int t) const override;
-
-  int measurement_dimension(int t) const override;
-  const Eigen::VectorXd& measurement(int t) const override;
   void measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y) const override;
-  const Eigen::MatrixXd& measurement_noise(int t) const override;
 
-  const LinearDynamics* linear_dynamics() const override { return this; }
-  const Jacobians* jacobians() const override { return this; }
-  Relinearization* relinearization() override { return this; }
   std::optional<Eigen::MatrixXd> true_states() const override { return std::nullopt; }
 
-  const Eigen::MatrixXd& transition_matrix(int t) const override;
-  const Eigen::MatrixXd& parameter_matrix(int t) const override;
-  const Eigen::VectorXd& known_input(int t) const override;
-
-  void dynamics_jacobian(int t, const Eigen::Ref<const Eigen::VectorXd>& x_previous,
-                         Eigen::Ref<Eigen::MatrixXd> F) const override;
   void measurement_jacobian(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
                             Eigen::Ref<Eigen::MatrixXd> H) const override;
 
@@ -102,21 +78,9 @@ class LooseInsGpsModel final : public Model,
   const Eigen::Vector3d& lever_arm() const { return lever_arm_; }
 
  private:
-  struct Epoch {
-    double time = 0.0;
-    Eigen::MatrixXd transition;        ///< A_t, 9 x 9
-    Eigen::MatrixXd parameter_matrix;  ///< C_t, 9 x 6
-    Eigen::VectorXd known_input;       ///< u_t = C_t Θ_ref
-    Eigen::VectorXd offset;            ///< u_t − C_t Θ
-    Eigen::MatrixXd noise;             ///< Q_t
-    navigation::GeodeticPosition ins_position;  ///< p_t^INS
-    Eigen::Vector3d lever_e = Eigen::Vector3d::Zero();  ///< C_n_e C_b_n^INS l_b
-    Eigen::VectorXd y;                 ///< antenna ECEF (empty in an outage)
-    Eigen::MatrixXd measurement_noise; ///< R_t
-  };
+  // Epoch: y = antenna ECEF (empty in an outage), R_t = the fix covariance (floored).
+  using Epoch = navigation::InsModelEpoch;
 
-  const Epoch& epoch(int t, const char* what) const;
-  void update_offsets();
   void read(const DataSet& data);
   void linearize(const DataSetPtr& data, const Eigen::VectorXd& theta_reference);
 
@@ -132,15 +96,10 @@ class LooseInsGpsModel final : public Model,
 
   DataSetPtr data_;
   std::string what_;
-  int epoch_count_ = 0;
   Eigen::Vector3d lever_arm_ = Eigen::Vector3d::Zero();
   navigation::InsErrorStateLinearizer linearizer_;
-  std::vector<Epoch> epochs_;
-  Eigen::VectorXd initial_mean_;
-  Eigen::MatrixXd initial_covariance_;
   Eigen::VectorXd linearization_point_;
   std::shared_ptr<const navigation::InsLinearization> linearization_;
-  Eigen::VectorXd scratch_;
 };
 
 }  // namespace estgraph::plugins

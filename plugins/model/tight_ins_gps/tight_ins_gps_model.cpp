@@ -41,15 +41,6 @@ double resolve(const std::optional<double>& given, const DataSet& data, const st
   return nav::ins_model::resolve(given, data, attribute, node, parameter, fallback, "model.tight_ins_gps");
 }
 
-void check_epoch_index(int t, int T, const char* what, bool allow_zero = false) {
-  if (t < (allow_zero ? 0 : 1) || t > T) {
-    std::ostringstream message;
-    message << "model.tight_ins_gps: " << what << " requested for epoch " << t << ", valid epochs are "
-            << (allow_zero ? 0 : 1) << ".." << T << (T == 0 ? " (is the model bound?)" : "");
-    throw DataError(message.str());
-  }
-}
-
 }  // namespace
 
 PluginManifest TightInsGpsModel::manifest() {
@@ -112,7 +103,7 @@ PluginManifest TightInsGpsModel::manifest() {
   return m;
 }
 
-TightInsGpsModel::TightInsGpsModel(const Parameters& params) : node_(params.node()) {
+TightInsGpsModel::TightInsGpsModel(const Parameters& params) : InsErrorStateModel("model.tight_ins_gps"), node_(params.node()) {
   accelerometer_noise_ = optional_real(params, "accelerometer_noise", false);
   gyro_noise_ = optional_real(params, "gyro_noise", false);
   pseudorange_sigma_ = optional_real(params, "pseudorange_sigma", true);
@@ -141,7 +132,7 @@ TightInsGpsModel::TightInsGpsModel(const Parameters& params) : node_(params.node
 void TightInsGpsModel::bind(DataSetPtr data) {
   // Unbound until everything below succeeded (a failed bind leaves no half-bound model).
   data_.reset();
-  epoch_count_ = 0;
+  epochs_.bind_count(0);
   if (!data) throw DataError("node '" + node_ + "' (model.tight_ins_gps): bind() got no data set");
   PhaseTimer read_phase("read");  // run profile (phase_timer.hpp)
   read(*data);
@@ -157,8 +148,8 @@ void TightInsGpsModel::bind(DataSetPtr data) {
   }
   linearize(data, theta_reference);
   data_ = std::move(data);
-  epoch_count_ = static_cast<int>(times_.size()) - 1;
-  update_offsets();
+  epochs_.bind_count(static_cast<int>(times_.size()) - 1);
+  epochs_.update_offsets(theta_);
 }
 
 Eigen::VectorXd TightInsGpsModel::linearization_point() const { return linearization_point_; }
@@ -190,7 +181,7 @@ void TightInsGpsModel::relinearize(const Eigen::VectorXd& theta_reference) {
   } catch (const DataError& e) {
     throw DataError(at() + e.what() + " (the previous linearisation is kept)");
   }
-  update_offsets();
+  epochs_.update_offsets(theta_);
 }
 
 void TightInsGpsModel::linearize(const DataSetPtr& data, const Eigen::VectorXd& theta_reference) {
@@ -229,7 +220,6 @@ void TightInsGpsModel::read(const DataSet& d) {
                       : pseudorange_sigma_.value_or(1.0);
   if (!(pseudorange_sigma > 0.0)) throw DataError(what + ": the pseudorange sigma must be > 0");
 
-  scratch_ = Eigen::VectorXd::Zero(kStateDimension);
   lever_arm_ = lever_arm_parameter_.value_or(vector3_attribute(d, "gnss.lever_arm").value_or(Eigen::Vector3d::Zero()));
 
   // Epoch times t_0..t_T; the measured IMU (kept: every relinearisation re-mechanises it) and
@@ -242,11 +232,12 @@ void TightInsGpsModel::read(const DataSet& d) {
   // Per-epoch storage: the clock blocks of A_t and Q_t (Θ_ref does not enter them), zero INS
   // blocks and zero INS–clock couplings (discretise() writes the INS blocks), the measurements.
   const int n = kStateDimension;
-  epochs_.assign(static_cast<std::size_t>(T) + 1, Epoch());
-  epochs_[0].time = times_[0];
+  std::vector<Epoch>& epochs = epochs_.storage();
+  epochs.assign(static_cast<std::size_t>(T) + 1, Epoch());
+  epochs[0].time = times_[0];
   for (int t = 1; t <= T; ++t) {
     const std::size_t k = static_cast<std::size_t>(t);
-    Epoch& e = epochs_[k];
+    Epoch& e = epochs[k];
     e.time = times_[k];
     const double dt = times_[k] - times_[k - 1];
     e.transition = Eigen::MatrixXd::Zero(n, n);
@@ -369,7 +360,7 @@ void TightInsGpsModel::apply(const nav::InsLinearization& linearization, const E
   const std::size_t T = times_.size() - 1;
   for (std::size_t k = 1; k <= T; ++k) {
     const nav::DiscreteInsErrorModel& model = linearization.intervals[k - 1];
-    Epoch& e = epochs_[k];
+    Epoch& e = epochs_.storage()[k];
     e.transition.topLeftCorner<kInsStates, kInsStates>() = model.transition;
     e.parameter_matrix.topRows<kInsStates>() = model.bias_input;
     e.known_input.noalias() = e.parameter_matrix * theta_reference;
@@ -418,46 +409,11 @@ void TightInsGpsModel::set_parameters(const Eigen::VectorXd& theta) {
   }
   if (!theta.allFinite()) throw NumericalError("node '" + node_ + "' (model.tight_ins_gps): Theta has a non-finite entry");
   theta_ = theta;
-  update_offsets();
+  epochs_.update_offsets(theta_);
 }
-
-void TightInsGpsModel::update_offsets() {
-  // C_t Θ by the same product as u_t = C_t Θ_ref, so that Θ = Θ_ref gives an offset of exactly 0.
-  Eigen::VectorXd& c_theta = scratch_;
-  for (std::size_t k = 1; k < epochs_.size(); ++k) {
-    Epoch& e = epochs_[k];
-    c_theta.noalias() = e.parameter_matrix * theta_;
-    e.offset = e.known_input - c_theta;
-  }
-}
-
-const TightInsGpsModel::Epoch& TightInsGpsModel::epoch(int t, const char* what) const {
-  check_epoch_index(t, epoch_count_, what);
-  return epochs_[static_cast<std::size_t>(t)];
-}
-
-double TightInsGpsModel::epoch_time(int t) const {
-  check_epoch_index(t, epoch_count_, "epoch_time", true);
-  return epochs_[static_cast<std::size_t>(t)].time;
-}
-
-void TightInsGpsModel::propagate(int t, const Eigen::Ref<const Eigen::MatrixXd>& x_previous,
-                                 Eigen::Ref<Eigen::MatrixXd> x_next) const {
-  const Epoch& e = epoch(t, "propagate");
-  x_next.noalias() = e.transition * x_previous;
-  x_next.colwise() += e.offset;
-}
-
-const Eigen::MatrixXd& TightInsGpsModel::process_noise(int t) const { return epoch(t, "process_noise").noise; }
-
-int TightInsGpsModel::measurement_dimension(int t) const {
-  return static_cast<int>(epoch(t, "measurement_dimension").y.size());
-}
-
-const Eigen::VectorXd& TightInsGpsModel::measurement(int t) const { return epoch(t, "measurement").y; }
 
 void TightInsGpsModel::measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y) const {
-  const Epoch& e = epoch(t, "measure");
+  const Epoch& e = epochs_.at(t, "measure");
   if (e.y.size() == 0) return;
   const nav::PseudorangeSatellites satellites{&e.satellites, &e.clock_corrections, &e.delays,
                                               lever_arm_.isZero(0.0) ? nullptr : &e.lever_e};
@@ -465,26 +421,9 @@ void TightInsGpsModel::measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& x
                             x, y);
 }
 
-const Eigen::MatrixXd& TightInsGpsModel::measurement_noise(int t) const {
-  return epoch(t, "measurement_noise").measurement_noise;
-}
-
-const Eigen::MatrixXd& TightInsGpsModel::transition_matrix(int t) const { return epoch(t, "transition_matrix").transition; }
-
-const Eigen::MatrixXd& TightInsGpsModel::parameter_matrix(int t) const {
-  return epoch(t, "parameter_matrix").parameter_matrix;
-}
-
-const Eigen::VectorXd& TightInsGpsModel::known_input(int t) const { return epoch(t, "known_input").known_input; }
-
-void TightInsGpsModel::dynamics_jacobian(int t, const Eigen::Ref<const Eigen::VectorXd>&,
-                                         Eigen::Ref<Eigen::MatrixXd> F) const {
-  F = epoch(t, "dynamics_jacobian").transition;
-}
-
 void TightInsGpsModel::measurement_jacobian(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
                                             Eigen::Ref<Eigen::MatrixXd> H) const {
-  const Epoch& e = epoch(t, "measurement_jacobian");
+  const Epoch& e = epochs_.at(t, "measurement_jacobian");
   if (e.y.size() == 0) return;
   const nav::PseudorangeSatellites satellites{&e.satellites, &e.clock_corrections, &e.delays,
                                               lever_arm_.isZero(0.0) ? nullptr : &e.lever_e};

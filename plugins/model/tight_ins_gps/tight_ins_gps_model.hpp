@@ -70,6 +70,8 @@
 #include "estgraph/navigation/ins_error_discretization.hpp"
 #include "estgraph/navigation/ins_error_state_linearizer.hpp"
 #include "estgraph/navigation/ins_linearization_cache.hpp"
+#include "estgraph/navigation/ins_error_state_model.hpp"
+#include "estgraph/navigation/ins_model_epochs.hpp"
 #include "estgraph/navigation/ins_solution_model.hpp"
 #include "estgraph/navigation/navigation_state.hpp"
 #include "estgraph/navigation/strapdown_mechanization.hpp"
@@ -77,11 +79,15 @@
 
 namespace estgraph::plugins {
 
-class TightInsGpsModel final : public Model,
-                               public LinearDynamics,
-                               public Jacobians,
-                               public Relinearization,
-                               public navigation::InsSolutionModel {
+/// What model.tight_ins_gps keeps per epoch: y = the m_t pseudoranges, R_t = σ² I, and their
+/// satellites.
+struct TightInsGpsEpoch : navigation::InsModelEpoch {
+  Eigen::MatrixXd satellites;         ///< m_t x 3, ECEF at transmission
+  Eigen::VectorXd clock_corrections;  ///< m_t, c(Δtsv − TGD)
+  Eigen::VectorXd delays;             ///< m_t (0 when not used)
+};
+
+class TightInsGpsModel final : public navigation::InsErrorStateModel<TightInsGpsEpoch> {
  public:
   static constexpr int kStateDimension = 11;
   static constexpr int kParameterDimension = 6;
@@ -101,34 +107,10 @@ class TightInsGpsModel final : public Model,
   Eigen::VectorXd parameters() const override { return theta_; }
   void set_parameters(const Eigen::VectorXd& theta) override;
 
-  int epoch_count() const override { return epoch_count_; }
-  double epoch_time(int t) const override;
-
-  const Eigen::VectorXd& initial_mean() const override { return initial_mean_; }
-  const Eigen::MatrixXd& initial_covariance() const override { return initial_covariance_; }
-
-  void propagate(int t, const Eigen::Ref<const Eigen::MatrixXd>& x_previous,
-                 Eigen::Ref<Eigen::MatrixXd> x_next) const override;
-  const Eigen::MatrixXd& process_noise(int t) const override;
-
-  int measurement_dimension(int t) const override;
-  const Eigen::VectorXd& measurement(int t) const override;
   void measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y) const override;
-  const Eigen::MatrixXd& measurement_noise(int t) const override;
 
-  const LinearDynamics* linear_dynamics() const override { return this; }
-  const Jacobians* jacobians() const override { return this; }
-  Relinearization* relinearization() override { return this; }
   std::optional<Eigen::MatrixXd> true_states() const override { return true_states_; }
 
-  // LinearDynamics
-  const Eigen::MatrixXd& transition_matrix(int t) const override;
-  const Eigen::MatrixXd& parameter_matrix(int t) const override;
-  const Eigen::VectorXd& known_input(int t) const override;
-
-  // Jacobians
-  void dynamics_jacobian(int t, const Eigen::Ref<const Eigen::VectorXd>& x_previous,
-                         Eigen::Ref<Eigen::MatrixXd> F) const override;
   void measurement_jacobian(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
                             Eigen::Ref<Eigen::MatrixXd> H) const override;
 
@@ -151,24 +133,8 @@ class TightInsGpsModel final : public Model,
   Eigen::Vector3d antenna_lever_arm() const override { return lever_arm_; }  // InsSolutionModel
 
  private:
-  struct Epoch {
-    double time = 0.0;
-    Eigen::MatrixXd transition;        ///< A_t, 11 x 11
-    Eigen::MatrixXd parameter_matrix;  ///< C_t, 11 x 6
-    Eigen::VectorXd known_input;       ///< u_t = C_t Θ_ref, 11
-    Eigen::VectorXd offset;            ///< u_t − C_t Θ, 11 (updated by set_parameters)
-    Eigen::MatrixXd noise;             ///< Q_t, 11 x 11
-    navigation::GeodeticPosition ins_position;  ///< p_t^INS
-    Eigen::VectorXd y;                 ///< m_t pseudoranges
-    Eigen::MatrixXd satellites;        ///< m_t x 3, ECEF at transmission
-    Eigen::VectorXd clock_corrections; ///< m_t, c(Δtsv − TGD)
-    Eigen::VectorXd delays;            ///< m_t (0 when not used)
-    Eigen::MatrixXd measurement_noise; ///< R_t, m_t x m_t
-    Eigen::Vector3d lever_e = Eigen::Vector3d::Zero();  ///< C_n_e C_b_n^INS l_b at the epoch
-  };
+  using Epoch = TightInsGpsEpoch;
 
-  const Epoch& epoch(int t, const char* what) const;
-  void update_offsets();
   // The steps of bind(); relinearize() repeats linearize().
   void read(const DataSet& data);  ///< what does not depend on Θ_ref
   /// The linearisation of Θ_ref (navigation::InsErrorStateLinearizer: the process's
@@ -192,21 +158,16 @@ class TightInsGpsModel final : public Model,
   // Read once by bind().
   DataSetPtr data_;
   std::string what_;  ///< "node '…' (model.tight_ins_gps), data set '…'", for messages
-  int epoch_count_ = 0;
   Eigen::Vector3d lever_arm_ = Eigen::Vector3d::Zero();  ///< l_b, body axes, m
   std::vector<double> times_;                 ///< t_0..t_T, s
   navigation::InsErrorStateLinearizer linearizer_;  ///< the measured IMU, initial state, epochs
   navigation::ImuWhiteNoise imu_noise_;
   std::vector<navigation::NavigationState> true_at_epochs_;  ///< truth at t_0..t_T (empty: none)
-  std::vector<Epoch> epochs_;  ///< index t = 0..T (entry 0: t_0 only)
-  Eigen::VectorXd initial_mean_;
-  Eigen::MatrixXd initial_covariance_;
 
   // The current linearisation (shared with the cache and other instances; immutable).
   Eigen::VectorXd linearization_point_;
   std::shared_ptr<const navigation::InsLinearization> linearization_;
   std::optional<Eigen::MatrixXd> true_states_;
-  Eigen::VectorXd scratch_;  ///< C_t Θ in update_offsets()
 };
 
 }  // namespace estgraph::plugins

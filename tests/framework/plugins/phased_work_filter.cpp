@@ -6,6 +6,8 @@
 #include <estgraph/phase_timer.hpp>
 #include <estgraph/plugin.hpp>
 
+#include "prior_result.hpp"
+
 #include <chrono>
 #include <thread>
 
@@ -41,12 +43,7 @@ class PhasedWorkFilter : public estgraph::Filter {
       wait_ms(outer_ms_ - inner_ms_);
     }
     wait_ms(rest_ms_);
-    r.resize_for(model);
-    for (std::size_t t = 0; t < r.time.size(); ++t) {
-      r.time[t] = model.epoch_time(static_cast<int>(t));
-      r.filtered_mean[t] = r.predicted_mean[t] = model.initial_mean();
-      r.filtered_covariance[t] = r.predicted_covariance[t] = model.initial_covariance();
-    }
+    fill_with_prior(model, r);
   }
 
  private:

@@ -5,6 +5,8 @@
 #include <estgraph/error.hpp>
 #include <estgraph/filter.hpp>
 #include <estgraph/plugin.hpp>
+
+#include "prior_result.hpp"
 #include <csignal>
 #include <cstdlib>
 #include <stdexcept>
@@ -37,13 +39,7 @@ class ThrowingFilter : public estgraph::Filter {
   void run(const estgraph::Model& model, const estgraph::RunContext& context, estgraph::FilterResult& r) override {
     if (context.run_index == crash_run_) crash();
     if (throws_in(context.run_index)) raise(context.run_index);
-    // Other runs: a well-formed result (the prior at every epoch).
-    r.resize_for(model);
-    for (std::size_t t = 0; t < r.time.size(); ++t) {
-      r.time[t] = model.epoch_time(static_cast<int>(t));
-      r.filtered_mean[t] = r.predicted_mean[t] = model.initial_mean();
-      r.filtered_covariance[t] = r.predicted_covariance[t] = model.initial_covariance();
-    }
+    fill_with_prior(model, r);  // other runs: a well-formed result
   }
 
  private:

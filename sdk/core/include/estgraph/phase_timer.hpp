@@ -19,10 +19,14 @@
 /// binds its recorder to the thread it calls the plugin on, for the duration of that call; a
 /// PhaseTimer on another thread (a plugin's own worker threads) records nothing.
 ///
-/// Cost: without --profile (no recorder bound) a PhaseTimer is one thread-local read and a null
-/// check — it reads no clock and allocates nothing — so it may stay in release code. With
+/// Cost: without --profile (no recorder bound) a PhaseTimer is one call that reads a
+/// thread-local pointer, and a null check — it reads no clock and allocates nothing — so it may
+/// stay in release code. With
 /// --profile each phase costs two clock reads and a short lookup; mark phases of at least
 /// microseconds (per bind, per pass), not per epoch.
+///
+/// A PhaseTimer must end within the plugin call that opened it (a local, not a member kept
+/// across calls).
 ///
 /// Names: 1 to 64 printable ASCII characters without '/', ',' or '"' (the recorder copies a
 /// name the first time it sees it in a run; the pointer need not outlive the PhaseTimer). With --profile a name outside these
