@@ -323,9 +323,9 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics, std::ve
   if (ec) throw RunError(job_prefix(point, run) + "cannot create " + run_directory.string() + ": " + ec.message(), run, "");
 
   // --profile (run_profile.hpp): every node call timed, phases recorded on this thread.
-  const double run_start = RunProfiler::now();
   std::optional<RunProfiler> profiler;
   if (options_.profile) profiler.emplace();
+  const double run_start = profiler ? RunProfiler::now() : 0.0;
   RunProfiler* const profiling = profiler ? &*profiler : nullptr;
 
   out.resize(g_.nodes.size());
