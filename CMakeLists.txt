@@ -47,6 +47,25 @@ find_package(CHOLMOD REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 
+# MPI campaigns across processes and machines (mpirun -n K estgraph run graph.yaml;
+# docs/campaigns.md): optional. AUTO uses MPI when found (Debian: libopenmpi-dev openmpi-bin).
+set(ESTGRAPH_MPI AUTO CACHE STRING "MPI campaigns (mpirun -n K estgraph run): AUTO (if found), ON (required), OFF")
+set_property(CACHE ESTGRAPH_MPI PROPERTY STRINGS AUTO ON OFF)
+set(ESTGRAPH_WITH_MPI OFF)
+if(NOT ESTGRAPH_MPI STREQUAL "OFF")
+  enable_language(C)  # FindMPI test-compiles a C program
+  if(ESTGRAPH_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS C)
+  else()
+    find_package(MPI COMPONENTS C)
+  endif()
+  if(MPI_C_FOUND)
+    set(ESTGRAPH_WITH_MPI ON)
+    find_program(ESTGRAPH_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+  endif()
+endif()
+message(STATUS "estgraph: MPI campaigns ${ESTGRAPH_WITH_MPI} (ESTGRAPH_MPI=${ESTGRAPH_MPI})")
+
 add_subdirectory(sdk)
 add_subdirectory(framework)
 add_subdirectory(plugins)

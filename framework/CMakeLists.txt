@@ -1,10 +1,20 @@
 # Host runtime: plugin loading, graph building and validation, experiment runner, outputs, CLI.
 find_package(Threads REQUIRED)
 file(GLOB ESTGRAPH_FRAMEWORK_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+# The MPI campaign (mpi_campaign.hpp): the real one with MPI, else the one that says it is missing.
+list(FILTER ESTGRAPH_FRAMEWORK_SOURCES EXCLUDE REGEX "/mpi_campaign(_unavailable)?\\.cpp$")
+if(ESTGRAPH_WITH_MPI)
+  list(APPEND ESTGRAPH_FRAMEWORK_SOURCES src/mpi_campaign.cpp)
+else()
+  list(APPEND ESTGRAPH_FRAMEWORK_SOURCES src/mpi_campaign_unavailable.cpp)
+endif()
 add_library(estgraph_framework SHARED ${ESTGRAPH_FRAMEWORK_SOURCES})
 add_library(estgraph::framework ALIAS estgraph_framework)
 target_include_directories(estgraph_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(estgraph_framework PUBLIC estgraph_sdk PRIVATE yaml-cpp fmt::fmt Threads::Threads)
+if(ESTGRAPH_WITH_MPI)
+  target_link_libraries(estgraph_framework PRIVATE MPI::MPI_C)
+endif()
 target_compile_definitions(estgraph_framework PRIVATE
   ESTGRAPH_BUILD_PLUGIN_DIR="${ESTGRAPH_BUILD_PLUGIN_DIR}"
   ESTGRAPH_BUILD_BINARY_DIR="${CMAKE_BINARY_DIR}")

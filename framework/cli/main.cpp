@@ -13,17 +13,21 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "estgraph/framework/close_names.hpp"
 #include "estgraph/framework/experiment_runner.hpp"
 #include "estgraph/framework/graph_validation.hpp"
+#include "estgraph/framework/mpi_campaign.hpp"
+#include "estgraph/framework/mpi_launch.hpp"
 #include "estgraph/framework/plugin_registry.hpp"
 #include "estgraph/framework/progress_display.hpp"
 #include "estgraph/framework/run_failure.hpp"
@@ -192,18 +196,96 @@ struct RunArguments {
   std::optional<long long> max_memory_mib;
 };
 
-int command_run(const std::vector<std::string>& plugin_paths, const RunArguments& a) {
-  fw::ValidatedGraph graph;
+/// A rank other than 0 of an MPI job: computes what rank 0 gives it and prints nothing but its
+/// own fatal error, prefixed with its rank. A configuration error is every rank's (the same
+/// options, the same graph), and a rank that resolved the graph differently is named by rank 0:
+/// rank 0 reports those, and this rank ends with 0 so that the launcher passes rank 0's status on.
+int run_as_other_rank(const fw::ValidatedGraph& graph, const RunArguments& a, fw::CampaignDistribution& mpi) {
+  fw::RunOptions options;
+  options.output_directory = a.out;
+  options.runs = a.runs;
+  options.threads = a.threads;
+  options.seed = a.seed;
+  options.quiet = true;
+  options.fail_fast = a.fail_fast;
+  options.isolate = a.isolate;
+  options.max_memory_mib = a.max_memory_mib;
+  options.distribution = &mpi;
   try {
-    std::vector<std::string> warnings;
-    graph = fw::load_graph(a.graph, a.sets, as_paths(plugin_paths), &warnings);
-    for (const std::string& w : warnings) std::cerr << w << "\n";
-  } catch (const estgraph::ConfigError& e) {
-    return report_graph_error(e);
+    fw::run_validated_graph(graph, options);
+    return 0;
+  } catch (const estgraph::ConfigError&) {
+    return 0;  // the same on rank 0, which reports it
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitConfigError;
+    std::cerr << "rank " << mpi.rank() << ": error: " << e.what() << "\n";
+    return kExitRuntimeError;
   }
+}
+
+/// Whether every rank of an MPI job loaded the graph. Rank 0 alone reports: its own message, or
+/// the other ranks' (prefixed with the rank). Returns the exit code, or -1 if every rank is
+/// ready; ranks other than 0 end with 0, so that the launcher passes rank 0's status on.
+int agree_on_graph(fw::CampaignDistribution& mpi, const std::string& error, int error_code) {
+  const std::vector<std::string> problems = mpi.gather_problems(error);
+  const bool any = std::any_of(problems.begin(), problems.end(), [](const std::string& p) { return !p.empty(); });
+  if (!any) return -1;
+  if (mpi.rank() != 0) return 0;
+  if (!problems[0].empty()) {
+    std::cerr << problems[0];
+    return error_code;
+  }
+  for (std::size_t r = 1; r < problems.size(); ++r)
+    if (!problems[r].empty()) std::cerr << "rank " << r << ": " << problems[r];
+  std::cerr << "error: MPI rank(s) above could not load the graph; every rank must see the same graph, input files "
+               "and plugins\n";
+  return kExitConfigError;
+}
+
+int command_run(const std::vector<std::string>& plugin_paths, const RunArguments& a) {
+  // Several processes of an MPI job: one campaign shared among them (mpi_campaign.hpp).
+  const fw::MpiLaunch launch = fw::detect_mpi_launch();
+  std::unique_ptr<fw::CampaignDistribution> mpi;
+  if (launch.processes > 1) {
+    if (!fw::built_with_mpi()) {
+      if (launch.rank <= 0) std::cerr << "error: " << fw::mpi_launch_without_mpi_message(launch) << "\n";
+      return kExitConfigError;
+    }
+    try {
+      mpi = fw::start_mpi_campaign();
+    } catch (const std::exception& e) {
+      std::cerr << (launch.rank > 0 ? "rank " + std::to_string(launch.rank) + ": " : std::string()) << "error: "
+                << e.what() << "\n";
+      return kExitRuntimeError;
+    }
+  }
+  const int rank = mpi ? mpi->rank() : 0;
+  fw::ValidatedGraph graph;
+  std::string error;
+  int error_code = kExitConfigError;
+  {
+    std::ostringstream messages;
+    try {
+      std::vector<std::string> warnings;
+      graph = fw::load_graph(a.graph, a.sets, as_paths(plugin_paths), &warnings);
+      if (rank == 0)
+        for (const std::string& w : warnings) std::cerr << w << "\n";
+    } catch (const estgraph::ConfigError& e) {
+      if (dynamic_cast<const fw::GraphError*>(&e) != nullptr)
+        messages << e.what() << "\n";
+      else
+        messages << "error: " << e.what() << "\n";
+    } catch (const std::exception& e) {
+      messages << "error: " << e.what() << "\n";
+    }
+    error = messages.str();
+  }
+  if (mpi) {
+    if (const int code = agree_on_graph(*mpi, error, error_code); code >= 0) return code;
+  } else if (!error.empty()) {
+    std::cerr << error;
+    return error_code;
+  }
+  if (rank != 0) return run_as_other_rank(graph, a, *mpi);
   fw::RunOptions options;
   options.output_directory = a.out;
   options.runs = a.runs;
@@ -214,6 +296,7 @@ int command_run(const std::vector<std::string>& plugin_paths, const RunArguments
   options.isolate = a.isolate;
   options.max_memory_mib = a.max_memory_mib;
   options.cancel = &g_cancel;
+  options.distribution = mpi.get();
   std::signal(SIGINT, on_interrupt);
   try {
     const fw::ExperimentResult result = fw::run_validated_graph(graph, options);
@@ -226,7 +309,8 @@ int command_run(const std::vector<std::string>& plugin_paths, const RunArguments
     }
     if (!a.quiet)
       std::cout << "wrote " << result.output_directory.string() << ": " << result.runs_completed << " run"
-                << (result.runs_completed == 1 ? "" : "s") << " in " << wall_time(result.wall_time_seconds) << "\n";
+                << (result.runs_completed == 1 ? "" : "s") << " in " << wall_time(result.wall_time_seconds)
+                << (mpi ? " on " + std::to_string(mpi->ranks()) + " MPI ranks" : std::string()) << "\n";
     if (!result.failures.empty()) {
       // Last line, also with --quiet: the campaign's result is incomplete.
       std::cout.flush();

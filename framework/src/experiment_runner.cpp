@@ -8,6 +8,8 @@
 #include <exception>
 #include <map>
 #include <mutex>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include "estgraph/filter.hpp"
@@ -18,10 +20,12 @@
 #include "estgraph/smoother.hpp"
 #include "estgraph/source.hpp"
 #include "estgraph/version.hpp"
+#include "estgraph/framework/campaign_distribution.hpp"
 #include "estgraph/framework/plugin_message.hpp"
 #include "estgraph/framework/isolated_run.hpp"
 #include "estgraph/framework/progress_display.hpp"
 #include "estgraph/framework/results_folder.hpp"
+#include "estgraph/framework/run_outcome_codec.hpp"
 #include "estgraph/framework/run_reporter.hpp"
 #include "estgraph/framework/staged_results_folder.hpp"
 
@@ -169,6 +173,7 @@ class Campaign {
     threads_ = std::max(1, std::min(threads, jobs_));
     output_ = options.output_directory.empty() ? fs::path(graph.graph.output_directory) : options.output_directory;
     check_isolation_options();
+    check_distribution_options();
     mark_needed();
   }
 
@@ -191,6 +196,17 @@ class Campaign {
   /// when the source says same_data_every_run() (source.hpp), else a new one.
   std::shared_ptr<Source> source_for(int node, int point);
   void check_isolation_options() const;
+  void check_distribution_options() const;
+  /// With MPI: runs per batch handed to another rank (a round trip to rank 0 per batch).
+  int remote_batch() const;
+  /// "run 31", "sweep point 1 (model.q=0.5), run 3".
+  std::string job_name(int job) const;
+  /// A rank other than 0: takes the staging folder from rank 0, runs the batches it is given
+  /// and sends their outcomes back.
+  ExperimentResult run_as_rank();
+  /// Rank 0: the staging folder and the resolved graph to the other ranks; throws if a rank
+  /// resolved the graph differently.
+  void share_campaign();
   /// Takes what a forked worker reported for one run (isolated_run.hpp); throws RunError for a
   /// run that failed there.
   void take_isolated_outcome(IsolatedRunOutcome& outcome, RunReporter& reporter, Metrics& metrics) const;
@@ -227,11 +243,13 @@ class Campaign {
 
   const ValidatedGraph& g_;
   const RunOptions& options_;
+  CampaignDistribution* const distribution_ = options_.distribution;
   ExperimentMode mode_ = ExperimentMode::Single;
   int runs_ = 1, points_ = 1, jobs_ = 1, threads_ = 1;
   std::uint64_t master_seed_ = 0;
   fs::path output_;  // as asked for
   fs::path root_;    // where this campaign writes: beside output_ until it completes
+  fs::path target_;  // output_, absolute (rank 0)
   std::atomic<int> completed_{0};
   std::vector<bool> needed_;
   ProgressDisplay* display_ = nullptr;
@@ -640,6 +658,112 @@ void Campaign::check_isolation_options() const {
     throw ConfigError("RunOptions::on_run cannot be used with isolate: the run's results stay in its worker process");
 }
 
+void Campaign::check_distribution_options() const {
+  if (distribution_ == nullptr) return;
+  const std::string ranks = std::to_string(distribution_->ranks()) + " MPI ranks";
+  if (options_.isolate)
+    throw ConfigError("--isolate cannot be combined with MPI (this campaign runs on " + ranks +
+                      "): a forked worker would inherit the rank's MPI connections; run the MPI campaign without "
+                      "--isolate, or --isolate without mpirun");
+  if (options_.on_run)
+    throw ConfigError("RunOptions::on_run cannot be used with MPI: the results of most runs stay in other processes");
+}
+
+int Campaign::remote_batch() const {
+  if (options_.fail_fast) return 1;  // no run starts after a failure
+  return std::clamp(jobs_ / (8 * distribution_->ranks() * threads_), 1, 16);
+}
+
+std::string Campaign::job_name(int job) const {
+  const std::string prefix = job_prefix(job_point(job), job % runs_);
+  return prefix.substr(0, prefix.size() - 2);  // without the trailing ", "
+}
+
+namespace {
+
+/// The first line where two texts differ, "line 12: 'a' here, 'b' on rank 0".
+std::string first_difference(const std::string& mine, const std::string& theirs) {
+  std::istringstream a(mine), b(theirs);
+  std::string x, y;
+  for (int line = 1;; ++line) {
+    const bool more_a = static_cast<bool>(std::getline(a, x)), more_b = static_cast<bool>(std::getline(b, y));
+    if (!more_a && !more_b) return "no difference";
+    if (!more_a) x = "(end)";
+    if (!more_b) y = "(end)";
+    if (x != y) return "line " + std::to_string(line) + ": '" + x + "' here, '" + y + "' on rank 0";
+  }
+}
+
+}  // namespace
+
+void Campaign::share_campaign() {
+  distribution_->broadcast(root_.string() + "\n" + resolved_yaml());
+  const std::vector<std::string> problems = distribution_->gather_problems("");
+  std::string text;
+  for (std::size_t r = 1; r < problems.size(); ++r)
+    if (!problems[r].empty()) text += (text.empty() ? "" : "; ") + std::string("MPI rank ") + std::to_string(r) + " " + problems[r];
+  if (!text.empty())
+    throw ConfigError(text + ": every rank must read the same graph and load the same plugins (the same "
+                             "installation on every host)");
+}
+
+ExperimentResult Campaign::run_as_rank() {
+  ExperimentResult result;
+  result.rank = distribution_->rank();
+  const std::string setup = distribution_->broadcast("");
+  if (setup.empty()) return result;  // rank 0 could not start the campaign; it says why
+  const std::size_t newline = setup.find('\n');
+  root_ = setup.substr(0, newline);
+  const std::string theirs = setup.substr(newline + 1), mine = resolved_yaml();
+  const std::string problem =
+      mine == theirs ? std::string()
+                     : "resolved the graph differently from rank 0 (resolved.yaml " + first_difference(mine, theirs) + ")";
+  const std::vector<std::string> problems = distribution_->gather_problems(problem);
+  if (std::any_of(problems.begin(), problems.end(), [](const std::string& p) { return !p.empty(); }))
+    return result;  // rank 0 reports them
+
+  std::mutex failure_mutex;
+  std::exception_ptr failure;  // of the communication with rank 0 (a run's failure is an outcome)
+  auto work = [&] {
+    std::vector<NodeOutput> outputs;  // this thread's, reused from run to run
+    std::string report;
+    for (;;) try {
+      const std::vector<int> jobs = distribution_->exchange(report);
+      report.clear();
+      if (jobs.empty()) break;
+      for (int job : jobs) {
+        report += encode_run_started(job);
+        try {
+          RunReporter reporter;
+          Metrics metrics;
+          run_job(job, reporter, metrics, outputs);
+          report += encode_run_completed(metrics, reporter);
+        } catch (const RunError& e) {
+          report += encode_run_threw(e.run(), e.node(), e.what());
+        } catch (const std::exception& e) {
+          report += encode_run_threw(-1, "", e.what());
+        } catch (...) {
+          report += encode_run_threw(-1, "", "unknown exception (not derived from std::exception)");
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      return;
+    }
+  };
+  if (threads_ == 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads_; ++t) pool.emplace_back(work);
+    for (std::thread& t : pool) t.join();
+  }
+  if (failure) std::rethrow_exception(failure);
+  distribution_->finished();
+  return result;
+}
+
 int Campaign::isolated_batch() const {
   if (!options_.isolate || options_.fail_fast) return 1;  // fail_fast: no run starts after a failure
   return std::clamp(jobs_ / (8 * threads_), 1, 32);
@@ -686,7 +810,16 @@ std::string Campaign::error_report(const std::string& status, const std::string&
 }
 
 ExperimentResult Campaign::run() {
-  StagedResultsFolder folder(output_);  // refuses a folder that is not estgraph's before any run
+  if (distribution_ != nullptr && !distribution_->coordinator()) return run_as_rank();
+  std::optional<StagedResultsFolder> staged;
+  try {
+    staged.emplace(output_);  // refuses a folder that is not estgraph's before any run
+  } catch (...) {
+    if (distribution_ != nullptr) distribution_->broadcast("");  // the other ranks stop
+    throw;
+  }
+  StagedResultsFolder& folder = *staged;
+  target_ = folder.target();
   if (!options_.quiet)
     for (const std::string& line : folder.removed_stale_folders()) std::fprintf(stderr, "%s\n", line.c_str());
   root_ = folder.staging();
@@ -741,6 +874,7 @@ ExperimentResult Campaign::run() {
 void Campaign::execute(ExperimentResult& result) {
   const auto start = std::chrono::steady_clock::now();
   result.runs_requested = jobs_;
+  if (distribution_ != nullptr) share_campaign();
   write_text_file(root_ / "graph.yaml", g_.graph.text);
   write_text_file(root_ / "resolved.yaml", resolved_yaml());
 
@@ -832,6 +966,69 @@ void Campaign::execute(ExperimentResult& result) {
     return true;
   };
 
+  // With MPI: the other ranks' runs, served from a thread of this rank (mpi_campaign.hpp), and
+  // this rank's runs in flight, for the message when the job is ended.
+  std::mutex local_mutex;
+  std::set<int> local_in_flight;
+  CampaignDistribution::Coordinator coordinator;
+  coordinator.next_jobs = [&] {
+    std::vector<int> jobs;
+    if (stop.load() || cancelled()) return jobs;
+    const int batch_size = remote_batch();
+    const int first = next.fetch_add(batch_size);
+    for (int job = first; job < std::min(jobs_, first + batch_size); ++job) jobs.push_back(job);
+    return jobs;
+  };
+  coordinator.take_outcomes = [&](int, std::vector<IsolatedRunOutcome>& outcomes) {
+    for (IsolatedRunOutcome& outcome : outcomes)
+      finish(outcome.job, [&](RunReporter& reporter, Metrics& metrics) { take_isolated_outcome(outcome, reporter, metrics); });
+  };
+  coordinator.lost_runs = [&](const std::map<int, std::vector<int>>& in_flight) {
+    std::string text;
+    auto add = [&](int rank, std::vector<int> jobs) {
+      if (jobs.empty()) return;
+      std::sort(jobs.begin(), jobs.end());
+      text += std::string(text.empty() ? "" : "; ") + "rank " + std::to_string(rank) + ": ";
+      // Consecutive runs of one sweep point as a range: "run 32-43".
+      for (std::size_t i = 0; i < jobs.size();) {
+        std::size_t last = i;
+        while (last + 1 < jobs.size() && jobs[last + 1] == jobs[last] + 1 && job_point(jobs[last + 1]) == job_point(jobs[i]))
+          ++last;
+        text += (i ? ", " : "") + job_name(jobs[i]) + (last > i ? "-" + std::to_string(jobs[last] % runs_) : "");
+        i = last + 1;
+      }
+    };
+    for (const auto& [rank, jobs] : in_flight) add(rank, jobs);
+    {
+      std::lock_guard<std::mutex> lock(local_mutex);
+      add(0, std::vector<int>(local_in_flight.begin(), local_in_flight.end()));
+    }
+    return "; runs lost (in flight): " + (text.empty() ? std::string("none") : text) + "; " +
+           std::to_string(completed_.load()) + " of " + std::to_string(jobs_) + " runs completed; partial results in " +
+           root_.string() + " (" + target_.string() + " left as it was)";
+  };
+  std::exception_ptr serving_failure;
+  std::thread serving;
+  if (distribution_ != nullptr)
+    serving = std::thread([&] {
+      try {
+        distribution_->serve(coordinator);
+      } catch (...) {
+        serving_failure = std::current_exception();
+        stop.store(true);
+      }
+    });
+  // Whatever happens here, the other ranks are told to stop before this frame goes.
+  struct StopServing {
+    std::thread& serving;
+    std::atomic<bool>& stop;
+    ~StopServing() {
+      if (!serving.joinable()) return;
+      stop.store(true);
+      serving.join();
+    }
+  } stop_serving{serving, stop};
+
   const int batch = isolated_batch();
   const std::size_t memory_limit =
       options_.max_memory_mib ? static_cast<std::size_t>(*options_.max_memory_mib) << 20 : 0;
@@ -845,8 +1042,17 @@ void Campaign::execute(ExperimentResult& result) {
       const int first = next.fetch_add(batch);
       if (first >= jobs_) break;
       if (!options_.isolate) {
-        if (!finish(first, [&](RunReporter& reporter, Metrics& metrics) { run_job(first, reporter, metrics, outputs); }))
-          break;
+        if (distribution_ != nullptr) {
+          std::lock_guard<std::mutex> lock(local_mutex);
+          local_in_flight.insert(first);
+        }
+        const bool go_on =
+            finish(first, [&](RunReporter& reporter, Metrics& metrics) { run_job(first, reporter, metrics, outputs); });
+        if (distribution_ != nullptr) {
+          std::lock_guard<std::mutex> lock(local_mutex);
+          local_in_flight.erase(first);
+        }
+        if (!go_on) break;
         continue;
       }
       std::vector<int> todo;
@@ -881,6 +1087,8 @@ void Campaign::execute(ExperimentResult& result) {
     for (int t = 0; t < threads_; ++t) pool.emplace_back(worker);
     for (std::thread& t : pool) t.join();
   }
+  if (serving.joinable()) serving.join();  // every other rank has stopped: the staging folder is ours alone
+  if (serving_failure) std::rethrow_exception(serving_failure);
   display_ = nullptr;
   for (const auto& [job, reporter] : pending)  // those after a run that did not complete
     if (reporter) merge(*reporter);

@@ -14,24 +14,11 @@
 
 #include "estgraph/error.hpp"
 #include "estgraph/framework/experiment_runner.hpp"
+#include "estgraph/framework/run_outcome_codec.hpp"
 
 namespace estgraph::framework {
 
 namespace {
-
-// Frames on the pipe: one tag byte, then the tag's fields. Strings are a uint32 length and
-// the bytes; numbers their native bytes (same machine, same binary).
-constexpr char kJobStarted = 'J';   // int32 job
-constexpr char kNodeStarted = 'N';  // int32 node
-constexpr char kCompleted = 'R';    // metrics, warnings, counters
-constexpr char kThrew = 'F';        // int32 run, string node, string message
-
-void put_u32(std::string& out, std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
-void put_string(std::string& out, const std::string& s) {
-  put_u32(out, static_cast<std::uint32_t>(s.size()));
-  out += s;
-}
-void put_double(std::string& out, double v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
 
 void write_all(int fd, const std::string& data) {
   const char* p = data.data();
@@ -45,118 +32,6 @@ void write_all(int fd, const std::string& data) {
   }
 }
 
-class Reader {
- public:
-  explicit Reader(const std::string& data) : data_(data) {}
-  bool done() const { return at_ >= data_.size(); }
-  bool get(void* out, std::size_t size) {
-    if (data_.size() - at_ < size) return false;
-    std::memcpy(out, data_.data() + at_, size);
-    at_ += size;
-    return true;
-  }
-  bool get_string(std::string& out) {
-    std::uint32_t size = 0;
-    if (!get(&size, sizeof size) || data_.size() - at_ < size) return false;
-    out.assign(data_, at_, size);
-    at_ += size;
-    return true;
-  }
-
- private:
-  const std::string& data_;
-  std::size_t at_ = 0;
-};
-
-void put_numbers(std::string& out, const std::map<std::string, double>& numbers) {
-  put_u32(out, static_cast<std::uint32_t>(numbers.size()));
-  for (const auto& [name, value] : numbers) {
-    put_string(out, name);
-    put_double(out, value);
-  }
-}
-
-bool get_numbers(Reader& in, std::map<std::string, double>& numbers) {
-  std::uint32_t count = 0;
-  if (!in.get(&count, sizeof count)) return false;
-  for (std::uint32_t i = 0; i < count; ++i) {
-    std::string name;
-    double value = 0;
-    if (!in.get_string(name) || !in.get(&value, sizeof value)) return false;
-    numbers.emplace(std::move(name), value);
-  }
-  return true;
-}
-
-std::string encode_completed(const Metrics& metrics, const RunReporter& reporter) {
-  std::string out(1, kCompleted);
-  put_numbers(out, metrics);
-  put_u32(out, static_cast<std::uint32_t>(reporter.warnings().size()));
-  for (const auto& [node, message] : reporter.warnings()) {
-    put_string(out, node);
-    put_string(out, message);
-  }
-  put_numbers(out, reporter.counters());
-  return out;
-}
-
-std::string encode_threw(int run, const std::string& node, const std::string& message) {
-  std::string out(1, kThrew);
-  const std::int32_t r = run;
-  out.append(reinterpret_cast<const char*>(&r), sizeof r);
-  put_string(out, node);
-  put_string(out, message);
-  return out;
-}
-
-/// Parses what the worker sent into `outcomes` (one per 'J' frame; the last one stays Died
-/// if its run did not end); false if the stream is cut short (the worker died mid-frame).
-bool decode(const std::string& data, std::vector<IsolatedRunOutcome>& outcomes) {
-  Reader in(data);
-  while (!in.done()) {
-    char tag = 0;
-    in.get(&tag, 1);
-    if (tag == kJobStarted) {
-      std::int32_t job = -1;
-      if (!in.get(&job, sizeof job)) return false;
-      outcomes.emplace_back().job = job;
-      continue;
-    }
-    if (outcomes.empty()) return false;
-    IsolatedRunOutcome& outcome = outcomes.back();
-    if (tag == kNodeStarted) {
-      std::int32_t node = -1;
-      if (!in.get(&node, sizeof node)) return false;
-      outcome.last_node = node;
-    } else if (tag == kCompleted) {
-      std::uint32_t count = 0;
-      if (!get_numbers(in, outcome.metrics) || !in.get(&count, sizeof count)) return false;
-      for (std::uint32_t i = 0; i < count; ++i) {
-        std::pair<std::string, std::string> w;
-        if (!in.get_string(w.first) || !in.get_string(w.second)) return false;
-        outcome.warnings.push_back(std::move(w));
-      }
-      if (!get_numbers(in, outcome.counters)) return false;
-      outcome.status = IsolatedRunOutcome::Status::Completed;
-    } else if (tag == kThrew) {
-      std::int32_t run = -1;
-      if (!in.get(&run, sizeof run) || !in.get_string(outcome.error_node) || !in.get_string(outcome.message))
-        return false;
-      outcome.error_run = run;
-      outcome.status = IsolatedRunOutcome::Status::Threw;
-    } else {
-      return false;
-    }
-  }
-  return true;
-}
-
-void send_int(int fd, char tag, int value) {
-  std::string frame(1, tag);
-  const std::int32_t v = value;
-  frame.append(reinterpret_cast<const char*>(&v), sizeof v);
-  write_all(fd, frame);
-}
 
 /// A plugin that calls exit() in a worker ends the worker with its status, and nothing else:
 /// the exit handlers and static destructors the worker inherited are the parent's (they would
@@ -170,27 +45,27 @@ void end_worker_at_exit(int status, void*) { _exit(status); }
   if (memory_limit_bytes > 0) {
     const rlimit limit{memory_limit_bytes, memory_limit_bytes};
     if (::setrlimit(RLIMIT_AS, &limit) != 0) {
-      send_int(fd, kJobStarted, jobs.front());
-      write_all(fd, encode_threw(-1, "", std::string("cannot set the worker's memory limit: ") + std::strerror(errno)));
+      write_all(fd, encode_run_started(jobs.front()));
+      write_all(fd, encode_run_threw(-1, "", std::string("cannot set the worker's memory limit: ") + std::strerror(errno)));
       _exit(0);
     }
   }
   const IsolatedRunChannel channel(fd);
   for (int job : jobs) {
     if (cancel != nullptr && cancel->load()) break;
-    send_int(fd, kJobStarted, job);
+    write_all(fd, encode_run_started(job));
     std::string report;
     try {
       RunReporter reporter;
       Metrics metrics;
       body(job, channel, reporter, metrics);
-      report = encode_completed(metrics, reporter);
+      report = encode_run_completed(metrics, reporter);
     } catch (const RunError& e) {
-      report = encode_threw(e.run(), e.node(), e.what());
+      report = encode_run_threw(e.run(), e.node(), e.what());
     } catch (const std::exception& e) {
-      report = encode_threw(-1, "", e.what());
+      report = encode_run_threw(-1, "", e.what());
     } catch (...) {
-      report = encode_threw(-1, "", "unknown exception (not derived from std::exception)");
+      report = encode_run_threw(-1, "", "unknown exception (not derived from std::exception)");
     }
     write_all(fd, report);
   }
@@ -203,7 +78,7 @@ std::mutex g_fork_mutex;
 
 }  // namespace
 
-void IsolatedRunChannel::node_started(int node) const { send_int(fd_, kNodeStarted, node); }
+void IsolatedRunChannel::node_started(int node) const { write_all(fd_, encode_node_started(node)); }
 
 std::string describe_worker_end(int status) {
   if (WIFSIGNALED(status)) {
@@ -252,7 +127,7 @@ std::vector<IsolatedRunOutcome> run_isolated(const std::vector<int>& jobs, const
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   std::vector<IsolatedRunOutcome> outcomes;
-  decode(data, outcomes);  // a frame cut short leaves its run Died
+  decode_run_outcomes(data, outcomes);  // a frame cut short leaves its run Died
   const bool clean_exit = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   if (!outcomes.empty() && outcomes.back().status == IsolatedRunOutcome::Status::Died) {
     outcomes.back().message = describe_worker_end(status);  // the run in flight

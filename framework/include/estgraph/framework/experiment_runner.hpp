@@ -64,6 +64,11 @@ struct RunOptions {
   /// Set (e.g. by a SIGINT handler) to stop: no new runs start and plugins see
   /// RunContext::cancelled(). May be null.
   const std::atomic<bool>* cancel = nullptr;
+  /// Set when this process is one of several MPI ranks (mpi_campaign.hpp, docs/campaigns.md):
+  /// rank 0 writes the results folder and merges; the others compute the runs they are given
+  /// and return an ExperimentResult with only `rank` set. `threads` is then per rank. Not with
+  /// isolate or on_run. May be null.
+  class CampaignDistribution* distribution = nullptr;
 };
 
 struct ExperimentResult {
@@ -84,6 +89,9 @@ struct ExperimentResult {
   std::vector<std::string> warnings;
   std::map<std::string, double> counters;       ///< "node.counter" summed over runs
   double wall_time_seconds = 0.0;
+  /// With RunOptions::distribution: this process's MPI rank; only rank 0's result holds the
+  /// campaign, the others' are empty.
+  int rank = 0;
 };
 
 /// A plugin failed during a run (or while summarizing the campaign).
