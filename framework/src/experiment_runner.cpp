@@ -250,6 +250,7 @@ class Campaign {
   fs::path output_;  // as asked for
   fs::path root_;    // where this campaign writes: beside output_ until it completes
   fs::path target_;  // output_, absolute (rank 0)
+  bool shared_ = false;  // rank 0: the other ranks have the staging folder (share_campaign)
   std::atomic<int> completed_{0};
   std::vector<bool> needed_;
   ProgressDisplay* display_ = nullptr;
@@ -681,8 +682,8 @@ std::string Campaign::job_name(int job) const {
 
 namespace {
 
-/// The first line where two texts differ, "line 12: 'a' here, 'b' on rank 0".
-std::string first_difference(const std::string& mine, const std::string& theirs) {
+/// The first line where two texts differ, "line 12: 'a' on rank 3, 'b' on rank 0".
+std::string first_difference(const std::string& mine, const std::string& theirs, int rank) {
   std::istringstream a(mine), b(theirs);
   std::string x, y;
   for (int line = 1;; ++line) {
@@ -690,7 +691,7 @@ std::string first_difference(const std::string& mine, const std::string& theirs)
     if (!more_a && !more_b) return "no difference";
     if (!more_a) x = "(end)";
     if (!more_b) y = "(end)";
-    if (x != y) return "line " + std::to_string(line) + ": '" + x + "' here, '" + y + "' on rank 0";
+    if (x != y) return "line " + std::to_string(line) + ": '" + x + "' on rank " + std::to_string(rank) + ", '" + y + "' on rank 0";
   }
 }
 
@@ -698,6 +699,7 @@ std::string first_difference(const std::string& mine, const std::string& theirs)
 
 void Campaign::share_campaign() {
   distribution_->broadcast(root_.string() + "\n" + resolved_yaml());
+  shared_ = true;
   const std::vector<std::string> problems = distribution_->gather_problems("");
   std::string text;
   for (std::size_t r = 1; r < problems.size(); ++r)
@@ -717,7 +719,7 @@ ExperimentResult Campaign::run_as_rank() {
   const std::string theirs = setup.substr(newline + 1), mine = resolved_yaml();
   const std::string problem =
       mine == theirs ? std::string()
-                     : "resolved the graph differently from rank 0 (resolved.yaml " + first_difference(mine, theirs) + ")";
+                     : "resolved the graph differently from rank 0 (resolved.yaml " + first_difference(mine, theirs, result.rank) + ")";
   const std::vector<std::string> problems = distribution_->gather_problems(problem);
   if (std::any_of(problems.begin(), problems.end(), [](const std::string& p) { return !p.empty(); }))
     return result;  // rank 0 reports them
@@ -843,6 +845,7 @@ ExperimentResult Campaign::run() {
       message = e.what();
     } catch (...) {
     }
+    if (distribution_ != nullptr && !shared_) distribution_->broadcast("");  // the other ranks stop
     const fs::path kept = folder.keep_incomplete("failed", error_report("failed", message, run, node, result));
     const std::string note = " (" + folder.target().string() + " left as it was; partial results and error.txt in " +
                              kept.string() + ")";
@@ -874,7 +877,6 @@ ExperimentResult Campaign::run() {
 void Campaign::execute(ExperimentResult& result) {
   const auto start = std::chrono::steady_clock::now();
   result.runs_requested = jobs_;
-  if (distribution_ != nullptr) share_campaign();
   write_text_file(root_ / "graph.yaml", g_.graph.text);
   write_text_file(root_ / "resolved.yaml", resolved_yaml());
 
@@ -1009,6 +1011,7 @@ void Campaign::execute(ExperimentResult& result) {
   };
   std::exception_ptr serving_failure;
   std::thread serving;
+  if (distribution_ != nullptr) share_campaign();
   if (distribution_ != nullptr)
     serving = std::thread([&] {
       try {

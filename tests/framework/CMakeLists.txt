@@ -51,6 +51,10 @@ estgraph_framework_test(test_framework_runner runner_test.cpp)
 estgraph_framework_test(test_framework_cli cli_test.cpp)
 estgraph_framework_test(test_framework_results_folder results_folder_safety_test.cpp)
 estgraph_framework_test(test_framework_input_limits input_limits_test.cpp)
+# MPI campaigns: the mpirun tests skip in a build without MPI (ESTGRAPH_MPI).
+estgraph_framework_test(test_framework_mpi mpi_test.cpp)
+target_compile_definitions(test_framework_mpi PRIVATE
+  ESTGRAPH_TEST_MPIEXEC="$<$<BOOL:${ESTGRAPH_WITH_MPI}>:${ESTGRAPH_MPIEXEC}>")
 # Input files named by a graph, on the shipped readers (built-in plugin folder of the build tree).
 estgraph_framework_test(test_framework_input_files input_files_test.cpp)
 target_compile_definitions(test_framework_input_files PRIVATE ESTGRAPH_TEST_DATA_DIR="${ESTGRAPH_TEST_DATA_DIR}")

@@ -1,0 +1,314 @@
+// MPI campaigns (docs/campaigns.md, "MPI and clusters"): `mpirun -n 2 estgraph run` gives the
+// results folder of the single-process run, keeps going past failed runs, refuses --isolate,
+// and a rank killed mid-campaign gives one clear error and leaves the results folder as it was.
+// The launcher detection is tested in every build; the mpirun tests skip without MPI.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "estgraph/framework/mpi_launch.hpp"
+
+namespace fs = std::filesystem;
+namespace fw = estgraph::framework;
+
+namespace {
+
+const fs::path kGraphs = ESTGRAPH_FRAMEWORK_GRAPHS;
+const fs::path kPlugins = ESTGRAPH_TEST_PLUGIN_DIR;
+const fs::path kWork = fs::path(ESTGRAPH_TEST_WORK_DIR) / "mpi";
+const std::string kMpirun = ESTGRAPH_TEST_MPIEXEC;  // "" without MPI
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+struct CliResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliResult shell(const std::string& command) {
+  CliResult result;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return result;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return result;
+}
+
+/// `estgraph run <arguments>` from the graphs folder, in `ranks` MPI processes (0: no mpirun).
+std::string command(int ranks, const std::string& arguments) {
+  std::string line = "cd " + quote(kGraphs.string()) + " && env -u ESTGRAPH_PLUGIN_PATH ";
+  if (ranks > 0)
+    line += "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + quote(kMpirun) + " -n " +
+            std::to_string(ranks) + " --oversubscribe ";
+  return line + quote(ESTGRAPH_EXECUTABLE) + " run " + arguments + " --plugin-path " + quote((kPlugins / "good").string());
+}
+
+fs::path fresh(const std::string& name) {
+  for (const char* suffix : {"", ".failed", ".interrupted"}) fs::remove_all(kWork / (name + suffix));
+  fs::create_directories(kWork);
+  return kWork / name;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Every file and folder under `root`, relative path -> content, with what depends on the wall
+/// time masked: the "wall_time_seconds" line of each summary.json and, in the folder's marker,
+/// the sizes of the summary.json files (their number of digits differs).
+std::map<std::string, std::string> tree(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    const std::string name = fs::relative(e.path(), root).string();
+    if (e.is_directory()) {
+      files[name] = "<folder>";
+      continue;
+    }
+    std::string text = read(e.path());
+    if (e.path().filename() == "summary.json")
+      text = std::regex_replace(text, std::regex("\"wall_time_seconds\": [0-9.e+-]+"), "\"wall_time_seconds\": T");
+    if (e.path().filename() == ".estgraph-results")
+      text = std::regex_replace(text, std::regex("f [0-9]+ ((\\S+/)?summary\\.json)"), "f N $1");
+    files[name] = text;
+  }
+  return files;
+}
+
+#define EXPECT_OUTPUT(result, pattern) \
+  EXPECT_TRUE(std::regex_search((result).output, std::regex(pattern))) << "pattern: " << (pattern) << "\noutput:\n" << (result).output
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+#define SKIP_WITHOUT_MPI() \
+  if (!fw::built_with_mpi() || kMpirun.empty()) GTEST_SKIP() << "estgraph built without MPI, or no mpirun found"
+
+// ---- the launcher's environment (every build) ---------------------------------------------
+
+fw::MpiLaunch launch_with(const std::map<std::string, std::string>& variables) {
+  return fw::detect_mpi_launch([&](const char* name) -> const char* {
+    auto it = variables.find(name);
+    return it == variables.end() ? nullptr : it->second.c_str();
+  });
+}
+
+TEST(MpiLaunch, ReadsOpenMpiAndPmiVariables) {
+  EXPECT_EQ(launch_with({}).processes, 1);
+  const fw::MpiLaunch openmpi = launch_with({{"OMPI_COMM_WORLD_SIZE", "4"}, {"OMPI_COMM_WORLD_RANK", "2"}});
+  EXPECT_EQ(openmpi.processes, 4);
+  EXPECT_EQ(openmpi.rank, 2);
+  EXPECT_EQ(openmpi.variable, "OMPI_COMM_WORLD_SIZE=4");
+  const fw::MpiLaunch pmi = launch_with({{"PMI_SIZE", "3"}, {"PMI_RANK", "0"}});
+  EXPECT_EQ(pmi.processes, 3);
+  EXPECT_EQ(pmi.rank, 0);
+  EXPECT_EQ(launch_with({{"PMI_SIZE", "2"}}).rank, -1);
+  // A job of one process is not a distributed campaign; a malformed size counts as absent.
+  EXPECT_EQ(launch_with({{"OMPI_COMM_WORLD_SIZE", "1"}}).processes, 1);
+  for (const char* bad : {"", "4x", "-2", "0", "99999999999"})
+    EXPECT_EQ(launch_with({{"OMPI_COMM_WORLD_SIZE", bad}}).processes, 1) << bad;
+}
+
+TEST(MpiLaunch, WithoutMpiTheRefusalNamesTheVariableAndTheRemedy) {
+  const fw::MpiLaunch launch = launch_with({{"OMPI_COMM_WORLD_SIZE", "2"}, {"OMPI_COMM_WORLD_RANK", "0"}});
+  EXPECT_EQ(fw::mpi_launch_without_mpi_message(launch),
+            "this estgraph was started as one of 2 MPI processes (OMPI_COMM_WORLD_SIZE=2) but was built without MPI, "
+            "so each process would run the whole campaign into the same results folder; rebuild with MPI (install "
+            "libopenmpi-dev: scripts/install-dependencies.sh; cmake -DESTGRAPH_MPI=ON) or run one process with "
+            "--threads N");
+}
+
+TEST(MpiLaunch, AnEstgraphWithoutMpiRefusesToRunAsSeveralProcesses) {
+  if (fw::built_with_mpi()) GTEST_SKIP() << "built with MPI: the launcher's variables start an MPI campaign";
+  // What mpirun puts in the environment of rank 0 and rank 1 of two processes.
+  const fs::path out = fresh("without_mpi");
+  for (const char* rank : {"0", "1"}) {
+    const CliResult r = shell("OMPI_COMM_WORLD_SIZE=2 OMPI_COMM_WORLD_RANK=" + std::string(rank) + " " +
+                              command(0, "toy_chain.yaml --out " + quote(out.string())));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    if (std::string(rank) == "0")
+      EXPECT_OUTPUT(r, "^error: this estgraph was started as one of 2 MPI processes \\(OMPI_COMM_WORLD_SIZE=2\\) but was "
+                       "built without MPI, .*--threads N\n$");
+    else
+      EXPECT_EQ(r.output, "") << "only rank 0 prints";
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+// ---- mpirun -n 2 ----------------------------------------------------------------------------
+
+void expect_identical_to_one_process(const std::string& name, const std::string& arguments, int expected_exit = 0) {
+  const fs::path one = fresh(name + "_1"), two = fresh(name + "_2");
+  const CliResult single = shell(command(0, arguments + " --threads 1 -q --out " + quote(one.string())));
+  const CliResult mpi = shell(command(2, arguments + " --threads 1 --out " + quote(two.string())));
+  ASSERT_EQ(single.exit_code, expected_exit) << single.output;
+  ASSERT_EQ(mpi.exit_code, expected_exit) << mpi.output;
+  EXPECT_EQ(count(mpi.output, "wrote "), 1) << "only rank 0 prints:\n" << mpi.output;
+  EXPECT_OUTPUT(mpi, "wrote /\\S+" + name + "_2: [0-9]+ runs in [0-9.]+ s on 2 MPI ranks\n");
+  const auto a = tree(one), b = tree(two);
+  EXPECT_GT(a.size(), 50u);
+  EXPECT_EQ(a.size(), b.size());
+  for (const auto& [file, content] : a) {
+    auto it = b.find(file);
+    ASSERT_NE(it, b.end()) << file << " missing from the MPI campaign";
+    EXPECT_TRUE(content == it->second) << file << " differs between one process and 2 MPI ranks";
+  }
+}
+
+TEST(Mpi, TwoRanksWriteTheResultsFolderOfOneProcessWithASweep) {
+  SKIP_WITHOUT_MPI();
+  // 3 sweep values x 17 runs = 51 runs.
+  expect_identical_to_one_process("sweep", "toy_sweep.yaml --runs 17");
+}
+
+TEST(Mpi, TwoRanksWriteTheResultsFolderOfOneProcessWithALearner) {
+  SKIP_WITHOUT_MPI();
+  expect_identical_to_one_process("learner", "toy_learner.yaml --runs 24");
+}
+
+TEST(Mpi, FailedRunsAreRecordedAndTheOthersGoOn) {
+  SKIP_WITHOUT_MPI();
+  // Run 3 throws (throwing.yaml); 50 runs, so that other ranks run some of them.
+  expect_identical_to_one_process("keep_going", "throwing.yaml --runs 50", 3);
+  EXPECT_EQ(read(kWork / "keep_going_2" / "failed_runs.csv").find("run,seed,node,plugin,message\n3,"), 0u);
+  const CliResult quiet = shell(command(2, "throwing.yaml --runs 50 -q --out " + quote(fresh("keep_going_q").string())));
+  EXPECT_EQ(quiet.exit_code, 3);
+  EXPECT_EQ(count(quiet.output, "1 of 50 runs failed: run 3, node 'kf' (filter.throwing 6.6.6): deliberate failure in run 3"), 1)
+      << quiet.output;
+  // --fail-fast: the campaign stops, the results folder stays as it was.
+  const fs::path fast = fresh("fail_fast");
+  const CliResult stopped = shell(command(2, "throwing.yaml --runs 50 --fail-fast --out " + quote(fast.string())));
+  EXPECT_EQ(stopped.exit_code, 1) << stopped.output;
+  EXPECT_OUTPUT(stopped, "\nerror: run 3, node 'kf' \\(filter\\.throwing 6\\.6\\.6\\): deliberate failure in run 3: covariance "
+                         "not positive definite at epoch 7 \\(/\\S+/fail_fast left as it was; partial results and "
+                         "error\\.txt in /\\S+/fail_fast\\.failed\\)\n|^error: run 3, ");
+  EXPECT_FALSE(fs::exists(fast));
+  EXPECT_TRUE(fs::exists(kWork / "fail_fast.failed" / "error.txt"));
+}
+
+TEST(Mpi, IsolateIsRefusedOnce) {
+  SKIP_WITHOUT_MPI();
+  const fs::path out = fresh("isolate");
+  const CliResult r = shell(command(2, "toy_chain.yaml --isolate --out " + quote(out.string())));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(count(r.output, "error: --isolate cannot be combined with MPI (this campaign runs on 2 MPI ranks): a forked "
+                            "worker would inherit the rank's MPI connections; run the MPI campaign without --isolate, or "
+                            "--isolate without mpirun\n"),
+            1)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Mpi, AGraphErrorIsPrintedOnceByRankZero) {
+  SKIP_WITHOUT_MPI();
+  const CliResult r = shell(command(2, "unknown_plugin.yaml --out " + quote(fresh("unknown").string())));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(count(r.output, "unknown_plugin.yaml:"), 1) << r.output;
+}
+
+TEST(Mpi, ARankThatResolvesTheGraphDifferentlyIsNamedAndNothingRuns) {
+  SKIP_WITHOUT_MPI();
+  // Each rank gets its own --set, as if another host had another plugin or graph file.
+  const fs::path out = fresh("differing");
+  std::string line = command(2, "toy_chain.yaml --out " + quote(out.string()) + " --set model.q=1\\$OMPI_COMM_WORLD_RANK");
+  const std::size_t at = line.find(quote(ESTGRAPH_EXECUTABLE));
+  line = line.substr(0, at) + "sh -c \"" + line.substr(at) + "\"";
+  const CliResult r = shell(line);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(count(r.output, "error: "), 1) << r.output;
+  EXPECT_OUTPUT(r, "error: MPI rank 1 resolved the graph differently from rank 0 \\(resolved\\.yaml line [0-9]+: "
+                   "'  - \"model\\.q=11\"' on rank 1, '  - \"model\\.q=10\"' on rank 0\\): every rank must read the same "
+                   "graph and load the same plugins \\(the same installation on every host\\) \\(/\\S+/differing left as "
+                   "it was; partial results and error\\.txt in /\\S+/differing\\.failed\\)\n");
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(kWork / "differing.failed" / "runs"));
+}
+
+/// The pid of the estgraph process of MPI rank `rank` whose environment holds `tag`.
+long rank_pid(int rank, const std::string& tag) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos || read(e.path() / "comm") != "estgraph\n") continue;
+    const std::string environment = '\0' + read(e.path() / "environ");
+    if (environment.find('\0' + tag + '\0') != std::string::npos &&
+        environment.find(std::string(1, '\0') + "OMPI_COMM_WORLD_RANK=" + std::to_string(rank) + '\0') != std::string::npos)
+      return std::stol(name);
+  }
+  return 0;
+}
+
+TEST(Mpi, AKilledRankEndsTheCampaignWithAClearErrorAndLeavesTheResultsFolderAlone) {
+  SKIP_WITHOUT_MPI();
+  const fs::path out = fresh("killed");
+  // A previous campaign's results, which must survive.
+  const CliResult first = shell(command(0, "toy_chain.yaml --runs 2 -q --out " + quote(out.string())));
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const auto before = tree(out);
+  for (const auto& e : fs::directory_iterator(kWork))
+    if (e.path().filename().string().rfind(".killed.estgraph-tmp-", 0) == 0) fs::remove_all(e.path());
+  // Long enough to be caught mid-way: 400 learner runs of 2000 epochs (about 10 s on one core).
+  const std::string log = (kWork / "killed.log").string();
+  const std::string tag = "ESTGRAPH_KILLED_RANK_TEST=" + std::to_string(::getpid());
+  const std::string line = "export " + tag + "; " +
+                           command(2, "toy_learner.yaml --runs 400 --set data.epochs=2000 --threads 1 --out " +
+                                          quote(out.string())) +
+                           " > " + quote(log) + " 2>&1";
+  const pid_t shell_pid = ::fork();
+  ASSERT_GE(shell_pid, 0);
+  if (shell_pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  long victim = 0;
+  fs::path staging;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (victim == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (const auto& e : fs::directory_iterator(kWork))
+      if (e.path().filename().string().rfind(".killed.estgraph-tmp-", 0) == 0) staging = e.path();
+    int runs_done = 0;
+    std::error_code ec;
+    if (!staging.empty())
+      for (const auto& r : fs::directory_iterator(staging / "runs", ec)) runs_done += fs::exists(r.path() / "metrics.json");
+    if (runs_done >= 6) victim = rank_pid(1, tag);
+  }
+  ASSERT_GT(victim, 0) << "rank 1 not found; log:\n" << read(log);
+  ASSERT_EQ(::kill(static_cast<pid_t>(victim), SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(shell_pid, &status, 0), shell_pid);
+  const CliResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), read(log)};
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_EQ(count(r.output, "error: "), 1) << r.output;
+  EXPECT_OUTPUT(r, "\nerror: MPI rank 1 \\(pid " + std::to_string(victim) +
+                       "\\) died during the campaign, and the MPI launcher is ending the job; runs lost \\(in flight\\): "
+                       "rank 1: run [0-9]+(-[0-9]+)?(, run [0-9]+(-[0-9]+)?)*(; rank 0: run [0-9]+)?; [0-9]+ of 400 runs "
+                       "completed; partial results in " +
+                       staging.string() + " \\(" + out.string() + " left as it was\\)\n");
+  EXPECT_EQ(tree(out), before) << "the results folder must stay as it was";
+  EXPECT_FALSE(fs::exists(kWork / "killed.failed"));
+  ASSERT_TRUE(fs::exists(staging)) << "the partial results stay in the staging folder";
+  EXPECT_NE(read(staging / ".estgraph-results").find("state running"), std::string::npos);
+  EXPECT_TRUE(fs::exists(staging / "runs" / "run-0000" / "metrics.json"));
+  fs::remove_all(staging);
+}
+
+}  // namespace
