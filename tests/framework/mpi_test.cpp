@@ -142,7 +142,7 @@ TEST(MpiLaunch, AnEstgraphWithoutMpiRefusesToRunAsSeveralProcesses) {
   // What mpirun puts in the environment of rank 0 and rank 1 of two processes.
   const fs::path out = fresh("without_mpi");
   for (const char* rank : {"0", "1"}) {
-    const CliResult r = shell("OMPI_COMM_WORLD_SIZE=2 OMPI_COMM_WORLD_RANK=" + std::string(rank) + " " +
+    const CliResult r = shell("export OMPI_COMM_WORLD_SIZE=2 OMPI_COMM_WORLD_RANK=" + std::string(rank) + "; " +
                               command(0, "toy_chain.yaml --out " + quote(out.string())));
     EXPECT_EQ(r.exit_code, 2) << r.output;
     if (std::string(rank) == "0")
