@@ -140,6 +140,17 @@ struct NodeOutput {
   ChainResult chain;
 };
 
+/// Runs `work` on `threads` threads (on this one if 1) and waits for them.
+void run_on_threads(int threads, const std::function<void()>& work) {
+  if (threads == 1) {
+    work();
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+  for (std::thread& t : pool) t.join();
+}
+
 /// run_seeds listed in resolved.yaml.
 constexpr int kListedRunSeeds = 1000;
 
@@ -754,13 +765,7 @@ ExperimentResult Campaign::run_as_rank() {
       return;
     }
   };
-  if (threads_ == 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads_; ++t) pool.emplace_back(work);
-    for (std::thread& t : pool) t.join();
-  }
+  run_on_threads(threads_, work);
   if (failure) std::rethrow_exception(failure);
   distribution_->finished();
   return result;
@@ -1083,13 +1088,7 @@ void Campaign::execute(ExperimentResult& result) {
       if (!go_on) break;
     }
   };
-  if (threads_ == 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads_; ++t) pool.emplace_back(worker);
-    for (std::thread& t : pool) t.join();
-  }
+  run_on_threads(threads_, worker);
   if (serving.joinable()) serving.join();  // every other rank has stopped: the staging folder is ours alone
   if (serving_failure) std::rethrow_exception(serving_failure);
   display_ = nullptr;
