@@ -71,8 +71,8 @@ std::string read(const fs::path& p) {
 }
 
 /// Every file and folder under `root`, relative path -> content, with what depends on the wall
-/// time masked: the "wall_time_seconds" line of each summary.json and, in the folder's marker,
-/// the sizes of the summary.json files (their number of digits differs).
+/// time or the thread count masked: the "wall_time_seconds" of each summary.json, the contents
+/// of a timing.json, and, in the folder's marker, the sizes of those files.
 std::map<std::string, std::string> tree(const fs::path& root) {
   std::map<std::string, std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(root)) {
@@ -84,8 +84,9 @@ std::map<std::string, std::string> tree(const fs::path& root) {
     std::string text = read(e.path());
     if (e.path().filename() == "summary.json")
       text = std::regex_replace(text, std::regex("\"wall_time_seconds\": [0-9.e+-]+"), "\"wall_time_seconds\": T");
+    if (e.path().filename() == "timing.json") text = "<timing>";
     if (e.path().filename() == ".estgraph-results")
-      text = std::regex_replace(text, std::regex("f [0-9]+ ((\\S+/)?summary\\.json)"), "f N $1");
+      text = std::regex_replace(text, std::regex("f [0-9]+ ((\\S+/)?(summary|timing)\\.json)"), "f N $1");
     files[name] = text;
   }
   return files;
@@ -216,6 +217,20 @@ TEST(Mpi, IsolateIsRefusedOnce) {
             1)
       << r.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Mpi, AResultsFolderThatIsNotEstgraphsIsRefusedOnceAndTheOtherRanksStop) {
+  SKIP_WITHOUT_MPI();
+  const fs::path out = fresh("foreign");
+  fs::create_directories(out);
+  std::ofstream(out / "notes.txt") << "mine";
+  const CliResult r = shell(command(2, "toy_chain.yaml --out " + quote(out.string())));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(count(r.output, "error: output folder " + out.string() + " is not empty and holds no previous estgraph results"), 1)
+      << r.output;
+  EXPECT_EQ(count(r.output, "error: "), 1) << r.output;
+  EXPECT_EQ(read(out / "notes.txt"), "mine");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
 }
 
 TEST(Mpi, AGraphErrorIsPrintedOnceByRankZero) {
