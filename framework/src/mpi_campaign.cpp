@@ -158,6 +158,7 @@ class MpiCampaign final : public CampaignDistribution {
       }
     } unset{this};
     std::string buffer;
+    std::exception_ptr failure;
     Backoff backoff;
     for (int done = 0; done < ranks_ - 1;) {
       int arrived = 0;
@@ -178,27 +179,35 @@ class MpiCampaign final : public CampaignDistribution {
         ++done;
         continue;
       }
-      std::vector<IsolatedRunOutcome> outcomes;
-      const bool whole = decode_run_outcomes(buffer, outcomes);
-      if (!whole || std::any_of(outcomes.begin(), outcomes.end(), [](const IsolatedRunOutcome& o) {
-            return o.status == IsolatedRunOutcome::Status::Died;
-          }))
-        throw Error("MPI rank " + std::to_string(from) + " sent a malformed report of its runs (" +
-                    std::to_string(count) + " bytes)");
-      {
-        std::lock_guard<std::mutex> lock(state_mutex_);
-        std::vector<int>& given = in_flight_[from];
-        for (const IsolatedRunOutcome& o : outcomes) given.erase(std::remove(given.begin(), given.end(), o.job), given.end());
-      }
-      coordinator.take_outcomes(from, outcomes);
-      const std::vector<int> jobs = coordinator.next_jobs();
-      {
-        std::lock_guard<std::mutex> lock(state_mutex_);
-        std::vector<int>& given = in_flight_[from];
-        given.insert(given.end(), jobs.begin(), jobs.end());
-      }
+      // A failure here must not leave the rank waiting for its reply: it is kept, every rank
+      // is told to stop, and it is thrown once they all have.
+      std::vector<int> jobs;
+      if (!failure) try {
+          std::vector<IsolatedRunOutcome> outcomes;
+          const bool whole = decode_run_outcomes(buffer, outcomes);
+          if (!whole || std::any_of(outcomes.begin(), outcomes.end(), [](const IsolatedRunOutcome& o) {
+                return o.status == IsolatedRunOutcome::Status::Died;
+              }))
+            throw Error("MPI rank " + std::to_string(from) + " sent a malformed report of its runs (" +
+                        std::to_string(count) + " bytes)");
+          {
+            std::lock_guard<std::mutex> lock(state_mutex_);
+            std::vector<int>& given = in_flight_[from];
+            for (const IsolatedRunOutcome& o : outcomes)
+              given.erase(std::remove(given.begin(), given.end(), o.job), given.end());
+          }
+          coordinator.take_outcomes(from, outcomes);
+          jobs = coordinator.next_jobs();
+          std::lock_guard<std::mutex> lock(state_mutex_);
+          std::vector<int>& given = in_flight_[from];
+          given.insert(given.end(), jobs.begin(), jobs.end());
+        } catch (...) {
+          failure = std::current_exception();
+          jobs.clear();
+        }
       check(MPI_Send(jobs.data(), static_cast<int>(jobs.size()), MPI_INT, from, kReplyTag, MPI_COMM_WORLD), "MPI_Send");
     }
+    if (failure) std::rethrow_exception(failure);
   }
 
   std::vector<int> exchange(const std::string& outcomes) override {
