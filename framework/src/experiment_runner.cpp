@@ -672,11 +672,6 @@ void Campaign::check_isolation_options() const {
 
 void Campaign::check_distribution_options() const {
   if (distribution_ == nullptr) return;
-  const std::string ranks = std::to_string(distribution_->ranks()) + " MPI ranks";
-  if (options_.isolate)
-    throw ConfigError("--isolate cannot be combined with MPI (this campaign runs on " + ranks +
-                      "): a forked worker would inherit the rank's MPI connections; run the MPI campaign without "
-                      "--isolate, or --isolate without mpirun");
   if (options_.on_run)
     throw ConfigError("RunOptions::on_run cannot be used with MPI: the results of most runs stay in other processes");
 }
@@ -737,13 +732,34 @@ ExperimentResult Campaign::run_as_rank() {
 
   std::mutex failure_mutex;
   std::exception_ptr failure;  // of the communication with rank 0 (a run's failure is an outcome)
+  const std::size_t memory_limit =
+      options_.max_memory_mib ? static_cast<std::size_t>(*options_.max_memory_mib) << 20 : 0;
   auto work = [&] {
-    std::vector<NodeOutput> outputs;  // this thread's, reused from run to run
+    std::vector<NodeOutput> outputs;  // this thread's (or its worker process's copy), reused from run to run
+    const IsolatedRunBody isolated_body = [this, &outputs](int job, const IsolatedRunChannel& channel,
+                                                           RunReporter& reporter, Metrics& metrics) {
+      run_job(job, reporter, metrics, outputs, &channel);
+    };
     std::string report;
     for (;;) try {
       const std::vector<int> jobs = distribution_->exchange(report);
       report.clear();
       if (jobs.empty()) break;
+      // --isolate: the batch in forked workers, as on rank 0; a worker that died fails its run
+      // and the rest of the batch goes to a new one.
+      for (std::vector<int> todo = options_.isolate ? jobs : std::vector<int>(); !todo.empty();) {
+        std::vector<IsolatedRunOutcome> outcomes;
+        try {
+          outcomes = run_isolated(todo, isolated_body, memory_limit, nullptr);
+        } catch (const std::exception& e) {  // no worker process: the first run fails with the reason
+          report += encode_run_started(todo.front()) + encode_run_threw(-1, "", e.what());
+          todo.erase(todo.begin());
+          continue;
+        }
+        for (const IsolatedRunOutcome& outcome : outcomes) report += encode_run_outcome(outcome);
+        todo.erase(todo.begin(), todo.begin() + static_cast<std::ptrdiff_t>(outcomes.size()));
+      }
+      if (options_.isolate) continue;
       for (int job : jobs) {
         report += encode_run_started(job);
         try {

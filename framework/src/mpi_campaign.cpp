@@ -184,10 +184,8 @@ class MpiCampaign final : public CampaignDistribution {
       std::vector<int> jobs;
       if (!failure) try {
           std::vector<IsolatedRunOutcome> outcomes;
-          const bool whole = decode_run_outcomes(buffer, outcomes);
-          if (!whole || std::any_of(outcomes.begin(), outcomes.end(), [](const IsolatedRunOutcome& o) {
-                return o.status == IsolatedRunOutcome::Status::Died;
-              }))
+          bool every_run_ended = false;
+          if (!decode_run_outcomes(buffer, outcomes, &every_run_ended) || !every_run_ended)
             throw Error("MPI rank " + std::to_string(from) + " sent a malformed report of its runs (" +
                         std::to_string(count) + " bytes)");
           {

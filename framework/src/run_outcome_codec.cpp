@@ -11,6 +11,7 @@ constexpr char kJobStarted = 'J';   // int32 job
 constexpr char kNodeStarted = 'N';  // int32 node
 constexpr char kCompleted = 'R';    // metrics, warnings, counters
 constexpr char kThrew = 'F';        // int32 run, string node, string message
+constexpr char kDied = 'D';         // int32 node, string message
 
 void put_u32(std::string& out, std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
 void put_i32(std::string& out, std::int32_t v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
@@ -93,17 +94,42 @@ std::string encode_run_threw(int run, const std::string& node, const std::string
   return out;
 }
 
-bool decode_run_outcomes(const std::string& data, std::vector<IsolatedRunOutcome>& outcomes) {
+std::string encode_run_died(int node, const std::string& message) {
+  std::string out = tagged_int(kDied, node);
+  put_string(out, message);
+  return out;
+}
+
+std::string encode_run_outcome(const IsolatedRunOutcome& outcome) {
+  std::string out = encode_run_started(outcome.job);
+  switch (outcome.status) {
+    case IsolatedRunOutcome::Status::Completed: {
+      RunReporter reporter;
+      reporter.restore(outcome.warnings, outcome.counters);
+      return out + encode_run_completed(outcome.metrics, reporter);
+    }
+    case IsolatedRunOutcome::Status::Threw: return out + encode_run_threw(outcome.error_run, outcome.error_node, outcome.message);
+    case IsolatedRunOutcome::Status::Died: break;
+  }
+  return out + encode_run_died(outcome.last_node, outcome.message);
+}
+
+bool decode_run_outcomes(const std::string& data, std::vector<IsolatedRunOutcome>& outcomes, bool* every_run_ended) {
   Reader in(data);
   bool started = false;  // a 'J' frame of this stream came first
+  bool ended = true;     // the last run's end frame came
+  bool all_ended = true;  // every earlier run's did
+  if (every_run_ended != nullptr) *every_run_ended = false;
   while (!in.done()) {
     char tag = 0;
     in.get(&tag, 1);
     if (tag == kJobStarted) {
       std::int32_t job = -1;
       if (!in.get(&job, sizeof job)) return false;
+      all_ended = all_ended && ended;
       outcomes.emplace_back().job = job;
       started = true;
+      ended = false;
       continue;
     }
     if (!started) return false;
@@ -128,10 +154,17 @@ bool decode_run_outcomes(const std::string& data, std::vector<IsolatedRunOutcome
         return false;
       outcome.error_run = run;
       outcome.status = IsolatedRunOutcome::Status::Threw;
+    } else if (tag == kDied) {
+      std::int32_t node = -1;
+      if (!in.get(&node, sizeof node) || !in.get_string(outcome.message)) return false;
+      outcome.last_node = node;
+      outcome.status = IsolatedRunOutcome::Status::Died;
     } else {
       return false;
     }
+    if (tag != kNodeStarted) ended = true;
   }
+  if (every_run_ended != nullptr) *every_run_ended = all_ended && ended;
   return true;
 }
 

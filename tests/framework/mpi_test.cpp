@@ -1,6 +1,7 @@
 // MPI campaigns (docs/campaigns.md, "MPI and clusters"): `mpirun -n 2 estgraph run` gives the
-// results folder of the single-process run, keeps going past failed runs, refuses --isolate,
-// and a rank killed mid-campaign gives one clear error and leaves the results folder as it was.
+// results folder of the single-process run, keeps going past failed runs (with --isolate past
+// crashes too), and a rank killed mid-campaign gives one clear error and leaves the results
+// folder as it was.
 // The launcher detection is tested in every build; the mpirun tests skip without MPI.
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +20,7 @@
 #include <thread>
 
 #include "estgraph/framework/mpi_launch.hpp"
+#include "estgraph/framework/run_outcome_codec.hpp"
 
 namespace fs = std::filesystem;
 namespace fw = estgraph::framework;
@@ -155,6 +158,55 @@ TEST(MpiLaunch, AnEstgraphWithoutMpiRefusesToRunAsSeveralProcesses) {
   }
 }
 
+// ---- what a rank sends rank 0 (run_outcome_codec.hpp) ---------------------------------------
+
+TEST(RunOutcomeCodec, OutcomesArriveWithTheirExactBits) {
+  fw::IsolatedRunOutcome completed, threw, died;
+  completed.job = 7;
+  completed.status = fw::IsolatedRunOutcome::Status::Completed;
+  completed.metrics = {{"csv.rmse", 0.1 + 0.2}, {"csv.tiny", 4.9e-324}, {"csv.zero", -0.0}};
+  completed.warnings = {{"kf", "covariance clipped"}, {"csv", "tab\there"}};
+  completed.counters = {{"kf.iterations", 12.0}};
+  threw.job = 8;
+  threw.status = fw::IsolatedRunOutcome::Status::Threw;
+  threw.error_run = 8;
+  threw.error_node = "kf";
+  threw.message = "run 8, node 'kf' (filter.x 1.0): not positive definite";
+  died.job = 9;
+  died.status = fw::IsolatedRunOutcome::Status::Died;
+  died.last_node = 2;
+  died.message = "killed by signal 11 (SIGSEGV)";
+  const std::string stream = fw::encode_run_outcome(completed) + fw::encode_run_outcome(threw) + fw::encode_run_outcome(died);
+  std::vector<fw::IsolatedRunOutcome> back;
+  bool every_run_ended = false;
+  ASSERT_TRUE(fw::decode_run_outcomes(stream, back, &every_run_ended));
+  EXPECT_TRUE(every_run_ended);
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_EQ(back[0].job, 7);
+  EXPECT_EQ(back[0].status, fw::IsolatedRunOutcome::Status::Completed);
+  ASSERT_EQ(back[0].metrics.size(), 3u);
+  for (const auto& [name, value] : completed.metrics)
+    EXPECT_EQ(std::memcmp(&back[0].metrics.at(name), &value, sizeof value), 0) << name;
+  EXPECT_EQ(back[0].warnings, completed.warnings);
+  EXPECT_EQ(back[0].counters, completed.counters);
+  EXPECT_EQ(back[1].status, fw::IsolatedRunOutcome::Status::Threw);
+  EXPECT_EQ(back[1].error_run, 8);
+  EXPECT_EQ(back[1].error_node, "kf");
+  EXPECT_EQ(back[1].message, threw.message);
+  EXPECT_EQ(back[2].status, fw::IsolatedRunOutcome::Status::Died);
+  EXPECT_EQ(back[2].last_node, 2);
+  EXPECT_EQ(back[2].message, died.message);
+  // A run whose end never came (its sender died): decoded as Died, and said so.
+  std::vector<fw::IsolatedRunOutcome> cut;
+  ASSERT_TRUE(fw::decode_run_outcomes(fw::encode_run_outcome(completed) + fw::encode_run_started(10), cut, &every_run_ended));
+  EXPECT_FALSE(every_run_ended);
+  ASSERT_EQ(cut.size(), 2u);
+  EXPECT_EQ(cut[1].status, fw::IsolatedRunOutcome::Status::Died);
+  // A frame cut short, or an unknown tag: malformed.
+  EXPECT_FALSE(fw::decode_run_outcomes(stream.substr(0, stream.size() - 3), cut));
+  EXPECT_FALSE(fw::decode_run_outcomes(fw::encode_run_started(1) + "Z", cut));
+}
+
 // ---- mpirun -n 2 ----------------------------------------------------------------------------
 
 void expect_identical_to_one_process(const std::string& name, const std::string& arguments, int expected_exit = 0) {
@@ -206,17 +258,17 @@ TEST(Mpi, FailedRunsAreRecordedAndTheOthersGoOn) {
   EXPECT_TRUE(fs::exists(kWork / "fail_fast.failed" / "error.txt"));
 }
 
-TEST(Mpi, IsolateIsRefusedOnce) {
+TEST(Mpi, IsolatedCrashesFailTheirRunOnlyOnEveryRank) {
   SKIP_WITHOUT_MPI();
-  const fs::path out = fresh("isolate");
-  const CliResult r = shell(command(2, "toy_chain.yaml --isolate --out " + quote(out.string())));
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_EQ(count(r.output, "error: --isolate cannot be combined with MPI (this campaign runs on 2 MPI ranks): a forked "
-                            "worker would inherit the rank's MPI connections; run the MPI campaign without --isolate, or "
-                            "--isolate without mpirun\n"),
-            1)
-      << r.output;
-  EXPECT_FALSE(fs::exists(out));
+#ifdef ESTGRAPH_SANITIZED_BUILD
+  GTEST_SKIP() << "forking beside a second thread under the sanitizers: see issue 13";
+#endif
+  // Runs 17 and 123 throw, run 60 raises SIGSEGV in its worker process (faulty_campaign.yaml),
+  // whichever rank runs it.
+  expect_identical_to_one_process("isolated", "faulty_campaign.yaml --isolate", 3);
+  const std::string csv = read(kWork / "isolated_2" / "failed_runs.csv");
+  EXPECT_NE(csv.find("\n60,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("worker process killed by signal 11 (SIGSEGV)"), std::string::npos) << csv;
 }
 
 TEST(Mpi, AResultsFolderThatIsNotEstgraphsIsRefusedOnceAndTheOtherRanksStop) {

@@ -67,7 +67,7 @@ struct RunOptions {
   /// Set when this process is one of several MPI ranks (mpi_campaign.hpp, docs/campaigns.md):
   /// rank 0 writes the results folder and merges; the others compute the runs they are given
   /// and return an ExperimentResult with only `rank` set. `threads` is then per rank. Not with
-  /// isolate or on_run. May be null.
+  /// on_run. May be null.
   class CampaignDistribution* distribution = nullptr;
 };
 
