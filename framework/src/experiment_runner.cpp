@@ -224,6 +224,10 @@ class Campaign {
   /// Runs per worker process with isolate: enough to amortize fork(), small enough to share
   /// the runs out among the threads.
   int isolated_batch() const;
+  /// --max-memory in bytes; 0: no limit.
+  std::size_t memory_limit_bytes() const {
+    return options_.max_memory_mib ? static_cast<std::size_t>(*options_.max_memory_mib) << 20 : 0;
+  }
   RunFailure failure_of(int job, const RunError& error) const;
   /// error.txt in the failed run's own folder.
   void keep_failed_run_report(const RunFailure& failure) const;
@@ -732,8 +736,7 @@ ExperimentResult Campaign::run_as_rank() {
 
   std::mutex failure_mutex;
   std::exception_ptr failure;  // of the communication with rank 0 (a run's failure is an outcome)
-  const std::size_t memory_limit =
-      options_.max_memory_mib ? static_cast<std::size_t>(*options_.max_memory_mib) << 20 : 0;
+  const std::size_t memory_limit = memory_limit_bytes();
   auto work = [&] {
     std::vector<NodeOutput> outputs;  // this thread's (or its worker process's copy), reused from run to run
     const IsolatedRunBody isolated_body = [this, &outputs](int job, const IsolatedRunChannel& channel,
@@ -794,7 +797,7 @@ int Campaign::isolated_batch() const {
 
 void Campaign::take_isolated_outcome(IsolatedRunOutcome& outcome, RunReporter& reporter, Metrics& metrics) const {
   const int point = job_point(outcome.job), run = outcome.job % runs_;
-  const std::size_t limit = options_.max_memory_mib ? static_cast<std::size_t>(*options_.max_memory_mib) << 20 : 0;
+  const std::size_t limit = memory_limit_bytes();
   const std::string memory_note =
       limit > 0 ? " (the worker's address space is limited to " + std::to_string(*options_.max_memory_mib) +
                       " MiB by --max-memory)"
@@ -1054,8 +1057,7 @@ void Campaign::execute(ExperimentResult& result) {
   } stop_serving{serving, stop};
 
   const int batch = isolated_batch();
-  const std::size_t memory_limit =
-      options_.max_memory_mib ? static_cast<std::size_t>(*options_.max_memory_mib) << 20 : 0;
+  const std::size_t memory_limit = memory_limit_bytes();
   auto worker = [&] {
     std::vector<NodeOutput> outputs;  // this thread's (or its worker process's copy), reused from run to run
     const IsolatedRunBody isolated_body = [this, &outputs](int job, const IsolatedRunChannel& channel,
