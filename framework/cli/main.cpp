@@ -3,7 +3,8 @@
 //   estgraph describe <plugin>
 //   estgraph validate <graph.yaml> [--set node.param=value]...
 //   estgraph run <graph.yaml> [--out DIR] [--runs N] [--threads N] [--seed S] [--set ...]... [--quiet]
-//                [--fail-fast] [--isolate [--max-memory MIB]]
+//                [--fail-fast] [--isolate [--max-memory MIB]] [--fresh]
+//   estgraph run --resume DIR [--threads N] [--isolate ...] [--retry-failed] [--quiet]
 // A run writes its results folder beside DIR and replaces DIR only when it completes, and only
 // if DIR is absent, empty or estgraph's own (staged_results_folder.hpp); there is no --force,
 // since estgraph never deletes what it did not write.
@@ -21,6 +22,7 @@
 #include <limits>
 #include <sstream>
 
+#include "estgraph/framework/campaign_resume.hpp"
 #include "estgraph/framework/close_names.hpp"
 #include "estgraph/framework/experiment_runner.hpp"
 #include "estgraph/framework/graph_validation.hpp"
@@ -190,25 +192,74 @@ struct RunArguments {
   bool fail_fast = false;
   bool isolate = false;
   std::optional<long long> max_memory_mib;
+  std::string resume;
+  bool retry_failed = false;
+  bool fresh = false;
 };
+
+/// --resume: the campaign to continue, and the options it was started with (those given on
+/// the command line replace them, and the runner refuses if they differ). Returns an exit
+/// code, or -1 to go on with `graph` and `options`.
+int prepare_resume(const std::vector<std::string>& plugin_paths, const RunArguments& a, fw::ValidatedGraph& graph,
+                   fw::RunOptions& options) {
+  const fw::ResumeLookup lookup = fw::find_resumable_campaign(a.resume);
+  if (lookup.complete) {
+    if (!a.quiet)
+      std::cout << a.resume << " holds a completed campaign: nothing to resume (run the graph again to start anew)\n";
+    return 0;
+  }
+  const fw::ResumableCampaign& c = lookup.campaign;
+  if (!a.graph.empty()) {
+    std::error_code ec;
+    if (!fs::equivalent(a.graph, c.graph_file, ec))
+      throw estgraph::ConfigError("--resume " + a.resume + ": the campaign there was started from " +
+                                  c.graph_file.string() + ", not " + a.graph +
+                                  "; leave the graph out (--resume takes it from the results folder)");
+  }
+  const std::vector<std::string> changes = fw::graph_file_changes(c);
+  if (!changes.empty()) {
+    std::string listing;
+    for (const std::string& line : changes) listing += "\n  " + line;
+    throw estgraph::ConfigError("cannot resume " + c.folder.string() + ": its graph " + c.graph_file.string() +
+                                " changed since the campaign started (--- as started, stored in " +
+                                (c.folder / "graph.yaml").string() + "; +++ now):" + listing +
+                                "\nrestore the graph to resume, or run the changed graph as a new campaign");
+  }
+  std::vector<fs::path> search = c.plugin_folders;  // where the campaign found its plugins, first
+  for (const fs::path& p : as_paths(plugin_paths)) search.push_back(p);
+  std::vector<std::string> warnings;
+  graph = fw::load_graph_text(c.graph_text, c.graph_file, a.sets.empty() ? c.overrides : a.sets, search, &warnings);
+  for (const std::string& w : warnings) std::cerr << w << "\n";
+  options.output_directory = c.target;
+  options.resume_folder = c.folder;
+  options.runs = a.runs ? a.runs : std::optional<int>(c.runs);
+  options.seed = a.seed ? a.seed : std::optional<std::uint64_t>(c.seed);
+  return -1;
+}
 
 int command_run(const std::vector<std::string>& plugin_paths, const RunArguments& a) {
   fw::ValidatedGraph graph;
+  fw::RunOptions options;
+  options.output_directory = a.out;
+  options.runs = a.runs;
+  options.seed = a.seed;
   try {
-    std::vector<std::string> warnings;
-    graph = fw::load_graph(a.graph, a.sets, as_paths(plugin_paths), &warnings);
-    for (const std::string& w : warnings) std::cerr << w << "\n";
+    if (a.resume.empty()) {
+      std::vector<std::string> warnings;
+      graph = fw::load_graph(a.graph, a.sets, as_paths(plugin_paths), &warnings);
+      for (const std::string& w : warnings) std::cerr << w << "\n";
+    } else if (const int code = prepare_resume(plugin_paths, a, graph, options); code >= 0) {
+      return code;
+    }
   } catch (const estgraph::ConfigError& e) {
     return report_graph_error(e);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitConfigError;
   }
-  fw::RunOptions options;
-  options.output_directory = a.out;
-  options.runs = a.runs;
   options.threads = a.threads;
-  options.seed = a.seed;
+  options.retry_failed = a.retry_failed;
+  options.fresh = a.fresh;
   options.quiet = a.quiet;
   options.fail_fast = a.fail_fast;
   options.isolate = a.isolate;
@@ -221,12 +272,15 @@ int command_run(const std::vector<std::string>& plugin_paths, const RunArguments
     if (result.cancelled) {
       std::cerr << "interrupted: " << result.runs_completed << " of " << result.runs_requested
                 << " runs completed; partial results and error.txt in " << result.output_directory.string() << " ("
-                << result.requested_directory.string() << " left as it was)\n";
+                << result.requested_directory.string() << " left as it was); continue with 'estgraph run --resume "
+                << result.requested_directory.string() << "'\n";
       return kExitInterrupted;
     }
     if (!a.quiet)
       std::cout << "wrote " << result.output_directory.string() << ": " << result.runs_completed << " run"
-                << (result.runs_completed == 1 ? "" : "s") << " in " << wall_time(result.wall_time_seconds) << "\n";
+                << (result.runs_completed == 1 ? "" : "s")
+                << (result.runs_resumed > 0 ? " (" + std::to_string(result.runs_resumed) + " resumed)" : std::string())
+                << " in " << wall_time(result.wall_time_seconds) << "\n";
     if (!result.failures.empty()) {
       // Last line, also with --quiet: the campaign's result is incomplete.
       std::cout.flush();
@@ -278,7 +332,7 @@ int main(int argc, char** argv) {
   RunArguments run_arguments;
   int runs = 0, threads = -1;
   std::string seed;
-  run->add_option("graph", run_arguments.graph, "Graph file (YAML)")->required();
+  run->add_option("graph", run_arguments.graph, "Graph file (YAML); not needed with --resume");
   run->add_option("--out", run_arguments.out, "Results folder (default: the graph's outputs.directory)")->type_name("DIR");
   CLI::Option* runs_option =
       run->add_option("--runs", runs, "Number of Monte Carlo runs (overrides experiment.runs; at most " +
@@ -297,6 +351,17 @@ int main(int argc, char** argv) {
                 "run, go on, exit 3)");
   run->add_flag("--isolate", run_arguments.isolate,
                 "Run each run in a forked worker process: a crash (signal, exit(), memory limit) fails that run only");
+  CLI::Option* resume_option =
+      run->add_option("--resume", run_arguments.resume,
+                      "Continue the killed or interrupted campaign of results folder DIR: its completed runs are "
+                      "kept, the rest run (the graph, runs, seed and --set are those it was started with)")
+          ->type_name("DIR");
+  run->add_flag("--retry-failed", run_arguments.retry_failed,
+                "With --resume: run the runs that failed again (by default they stay failed)")
+      ->needs(resume_option);
+  run->add_flag("--fresh", run_arguments.fresh,
+                "Start over even if a killed campaign of the results folder left completed runs (deletes them)")
+      ->excludes(resume_option);
   long long max_memory = 0;
   CLI::Option* max_memory_option =
       run->add_option("--max-memory", max_memory, "With --isolate: address-space limit per worker, MiB (RLIMIT_AS)")
@@ -321,6 +386,15 @@ int main(int argc, char** argv) {
     if (describe->parsed()) return command_describe(plugin_paths, plugin_name);
     if (validate->parsed()) return command_validate(plugin_paths, validate_graph, validate_sets);
     if (run->parsed()) {
+      if (run_arguments.graph.empty() && run_arguments.resume.empty()) {
+        std::cerr << "error: run: a graph file is required (or --resume DIR) (see 'estgraph run --help')\n";
+        return kExitConfigError;
+      }
+      if (!run_arguments.resume.empty() && !run_arguments.out.empty()) {
+        std::cerr << "error: --resume DIR continues the campaign of results folder DIR; --out cannot move it (see "
+                     "'estgraph run --help')\n";
+        return kExitConfigError;
+      }
       if (runs_option->count() > 0) run_arguments.runs = runs;
       if (threads_option->count() > 0) run_arguments.threads = threads;
       if (max_memory_option->count() > 0) run_arguments.max_memory_mib = max_memory;

@@ -5,8 +5,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <fstream>
 #include <map>
+#include <set>
+#include <sstream>
 #include <mutex>
 #include <thread>
 
@@ -20,6 +24,8 @@
 #include "estgraph/version.hpp"
 #include "estgraph/framework/plugin_message.hpp"
 #include "estgraph/framework/isolated_run.hpp"
+#include "estgraph/framework/run_journal.hpp"
+#include "estgraph/framework/yaml_difference.hpp"
 #include "estgraph/framework/progress_display.hpp"
 #include "estgraph/framework/results_folder.hpp"
 #include "estgraph/framework/run_reporter.hpp"
@@ -63,12 +69,9 @@ void check_graph_output_directory(const Graph& graph, Diagnostics& diagnostics) 
                                  "relative path without '..' (e.g. results/" + graph.name + ")");
 }
 
-}  // namespace
-
-ValidatedGraph load_graph(const fs::path& file, const std::vector<std::string>& sets,
-                          const std::vector<fs::path>& plugin_paths, std::vector<std::string>* warnings) {
-  Diagnostics diagnostics;
-  Graph graph = read_graph_file(file, diagnostics);
+ValidatedGraph validate_read_graph(Graph graph, Diagnostics& diagnostics, const fs::path& file,
+                                   const std::vector<std::string>& sets, const std::vector<fs::path>& plugin_paths,
+                                   std::vector<std::string>* warnings) {
   if (!diagnostics.has_errors()) check_graph_output_directory(graph, diagnostics);  // else the graph may be half read
   if (diagnostics.has_errors()) throw GraphError(diagnostics, file.string());
   // Malformed --set arguments are reported together with everything validation finds.
@@ -80,6 +83,22 @@ ValidatedGraph load_graph(const fs::path& file, const std::vector<std::string>& 
     for (const Diagnostic& d : diagnostics.all())
       if (d.severity == Diagnostic::Severity::Warning) warnings->push_back(d.str());
   return std::move(*validated);
+}
+
+}  // namespace
+
+ValidatedGraph load_graph(const fs::path& file, const std::vector<std::string>& sets,
+                          const std::vector<fs::path>& plugin_paths, std::vector<std::string>* warnings) {
+  Diagnostics diagnostics;
+  Graph graph = read_graph_file(file, diagnostics);
+  return validate_read_graph(std::move(graph), diagnostics, file, sets, plugin_paths, warnings);
+}
+
+ValidatedGraph load_graph_text(const std::string& text, const fs::path& file, const std::vector<std::string>& sets,
+                               const std::vector<fs::path>& plugin_paths, std::vector<std::string>* warnings) {
+  Diagnostics diagnostics;
+  Graph graph = read_graph_text(text, file.string(), fs::absolute(file).parent_path(), diagnostics);
+  return validate_read_graph(std::move(graph), diagnostics, file, sets, plugin_paths, warnings);
 }
 
 namespace {
@@ -183,6 +202,24 @@ class Campaign {
   fs::path point_directory(int point) const {
     return g_.sweep ? root_ / sweep_folder_name(point, points_) : root_;
   }
+  fs::path run_directory(int job) const {
+    return point_directory(job_point(job)) / "runs" / run_folder_name(job % runs_, runs_);
+  }
+  bool resuming() const { return !options_.resume_folder.empty(); }
+  /// Refuses (ConfigError listing the changed keys) to resume a campaign that differs.
+  void check_resumable() const;
+  /// The journal's records of the runs a resumed campaign keeps (their files are as recorded),
+  /// sorted by job; removes what the other runs left behind, and the campaign-level files the
+  /// campaign's end writes again.
+  std::vector<JournalRecord> records_to_keep() const;
+  /// The journal record of a run that ended (its files listed from its folder now).
+  JournalRecord journal_record(int job, const Metrics& metrics, const RunReporter& reporter) const;
+  JournalRecord journal_record(const RunFailure& failure) const;
+  RunFailure failure_of(const JournalRecord& record) const;
+  std::string timing_json(const ExperimentResult& result) const;
+  void note(const std::string& line) const {
+    if (!options_.quiet) std::fprintf(stderr, "%s\n", line.c_str());
+  }
   /// `out`: the calling worker's node outputs, kept from its previous run; `channel`: set in a
   /// forked worker of --isolate (isolated_run.hpp).
   void run_job(int job, RunReporter& reporter, Metrics& metrics, std::vector<NodeOutput>& out,
@@ -196,7 +233,7 @@ class Campaign {
   void take_isolated_outcome(IsolatedRunOutcome& outcome, RunReporter& reporter, Metrics& metrics) const;
   /// Runs per worker process with isolate: enough to amortize fork(), small enough to share
   /// the runs out among the threads.
-  int isolated_batch() const;
+  int isolated_batch(int to_run) const;
   RunFailure failure_of(int job, const RunError& error) const;
   /// error.txt in the failed run's own folder.
   void keep_failed_run_report(const RunFailure& failure) const;
@@ -234,6 +271,7 @@ class Campaign {
   fs::path root_;    // where this campaign writes: beside output_ until it completes
   std::atomic<int> completed_{0};
   std::vector<bool> needed_;
+  std::unique_ptr<RunJournal> journal_;
   ProgressDisplay* display_ = nullptr;
   std::mutex callback_mutex_;
   std::mutex shared_sources_mutex_;
@@ -572,8 +610,6 @@ std::string Campaign::summary_json(const ExperimentResult& result, int first, in
   if (!failed.empty()) out += "  \"failed_runs\": " + failed_runs_json(failed, "  ") + ",\n";
   out += "  \"cancelled\": " + std::string(result.cancelled ? "true" : "false") + ",\n";
   out += "  \"seed\": " + std::to_string(master_seed_) + ",\n";
-  out += "  \"threads\": " + std::to_string(threads_) + ",\n";
-  out += "  \"wall_time_seconds\": " + format_json_number(result.wall_time_seconds) + ",\n";
   out += "  \"std_definition\": \"sample standard deviation (N - 1) over the runs with a finite value\",\n";
   out += "  \"metrics\": " + statistics_json(metric_statistics(runs), "  ");
   if (g_.sweep && count == jobs_) {
@@ -619,6 +655,130 @@ RunFailure Campaign::failure_of(int job, const RunError& error) const {
   return f;
 }
 
+void Campaign::check_resumable() const {
+  const fs::path stored_file = options_.resume_folder / "resolved.yaml";
+  std::ifstream in(stored_file, std::ios::binary);
+  std::ostringstream stored;
+  stored << in.rdbuf();
+  if (!in) throw ConfigError("cannot resume " + options_.resume_folder.string() + ": cannot read " + stored_file.string());
+  const std::string now = resolved_yaml();
+  if (stored.str() == now) return;
+  const std::vector<std::string> changes = yaml_differences(stored.str(), stored_file.string(), now, "now");
+  if (changes.empty()) return;  // the same campaign, written differently
+  std::string listing;
+  for (const std::string& line : changes) listing += "\n  " + line;
+  throw ConfigError("cannot resume " + options_.resume_folder.string() +
+                    ": the campaign it would run now differs from the one started there (--- started, as in " +
+                    stored_file.string() + "; +++ now):" + listing +
+                    "\n--runs, --seed and --set must be those of the campaign (or left out), and each plugin the "
+                    "version it ran with; to run the changed campaign, start it anew");
+}
+
+std::vector<JournalRecord> Campaign::records_to_keep() const {
+  JournalContents contents;
+  std::error_code ec;
+  const fs::path file = root_ / kRunJournalName;
+  if (fs::exists(fs::symlink_status(file, ec))) contents = read_journal(file);
+  if (!contents.stopped.empty())
+    note("note: " + file.string() + " " + contents.stopped + " (cut short when the campaign was killed): the runs " +
+         "it does not record run again");
+  // A job recorded twice (a worker that recorded its run and died before reporting it, which
+  // the host then recorded as failed): the last record is the campaign's outcome.
+  std::vector<std::size_t> last(static_cast<std::size_t>(jobs_), contents.records.size());
+  for (std::size_t i = 0; i < contents.records.size(); ++i) {
+    const int job = contents.records[i].job;
+    if (job >= 0 && job < jobs_) last[static_cast<std::size_t>(job)] = i;
+  }
+  std::vector<JournalRecord> kept;
+  for (std::size_t i = 0; i < contents.records.size(); ++i) {
+    JournalRecord& r = contents.records[i];
+    if (r.job < 0 || r.job >= jobs_ || last[static_cast<std::size_t>(r.job)] != i) continue;
+    if (r.failed && options_.retry_failed) continue;
+    const fs::path folder = run_directory(r.job);
+    const std::string problem = run_files_problem(folder, r.files);
+    if (!problem.empty()) {
+      note("note: " + job_prefix(job_point(r.job), r.job % runs_) + folder.string() + ": " + problem +
+           "; the run runs again");
+      continue;
+    }
+    kept.push_back(std::move(r));
+  }
+  std::sort(kept.begin(), kept.end(), [](const JournalRecord& a, const JournalRecord& b) { return a.job < b.job; });
+
+  // What the runs not kept left behind goes (each runs again from an empty folder), and so do
+  // the files the end of the campaign writes (an interrupted campaign's summary, error.txt).
+  auto remove_campaign_files = [](const fs::path& folder) {
+    std::error_code ignored;
+    for (const char* name : {"error.txt", "summary.json", "metrics.csv", "failed_runs.csv", "timing.json"})
+      fs::remove(folder / name, ignored);
+    for (const fs::directory_entry& e : fs::directory_iterator(folder, ignored)) {
+      const std::string name = e.path().filename().string();
+      if (name.size() > std::strlen(kPartialFileSuffix) &&
+          name.compare(name.size() - std::strlen(kPartialFileSuffix), std::string::npos, kPartialFileSuffix) == 0)
+        fs::remove(e.path(), ignored);
+    }
+  };
+  remove_campaign_files(root_);
+  for (int p = 0; p < points_; ++p) {
+    const fs::path runs = point_directory(p) / "runs";
+    if (g_.sweep) remove_campaign_files(point_directory(p));
+    std::set<std::string> keep;
+    for (const JournalRecord& r : kept)
+      if (job_point(r.job) == p) keep.insert(run_folder_name(r.job % runs_, runs_));
+    std::vector<fs::path> left;
+    for (const fs::directory_entry& e : fs::directory_iterator(runs, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("run-", 0) == 0 && keep.count(name) == 0) left.push_back(e.path());
+    }
+    for (const fs::path& folder : left) fs::remove_all(folder, ec);
+  }
+  return kept;
+}
+
+JournalRecord Campaign::journal_record(int job, const Metrics& metrics, const RunReporter& reporter) const {
+  JournalRecord r;
+  r.job = job;
+  r.files = list_run_files(run_directory(job));
+  r.metrics = metrics;
+  r.warnings = reporter.warnings();
+  r.counters = reporter.counters();
+  return r;
+}
+
+JournalRecord Campaign::journal_record(const RunFailure& failure) const {
+  JournalRecord r;
+  r.job = failure.job;
+  r.failed = true;
+  r.files = list_run_files(run_directory(failure.job));
+  r.node = failure.node;
+  r.plugin = failure.plugin;
+  r.message = failure.message;
+  return r;
+}
+
+RunFailure Campaign::failure_of(const JournalRecord& record) const {
+  RunFailure f;
+  f.job = record.job;
+  f.sweep_point = g_.sweep ? record.job / runs_ : -1;
+  f.run = record.job % runs_;
+  f.seed = run_seed(master_seed_, f.run);
+  f.node = record.node;
+  f.plugin = record.plugin;
+  f.message = record.message;
+  return f;
+}
+
+std::string Campaign::timing_json(const ExperimentResult& result) const {
+  // Fixed widths: the file's size, which the folder's marker records, stays the same.
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "{\n  \"threads\": %6d,\n  \"wall_time_seconds\": %18.6f,\n  \"runs_resumed\": %10d,\n"
+                "  \"runs_computed\": %10d\n}\n",
+                threads_, std::min(result.wall_time_seconds, 1e11), result.runs_resumed,
+                result.runs_completed + static_cast<int>(result.failures.size()) - result.runs_resumed);
+  return text;
+}
+
 void Campaign::keep_failed_run_report(const RunFailure& failure) const {
   // Best effort: the failure itself may have been that the run folder could not be made; it
   // is listed in failed_runs.csv and summary.json either way.
@@ -640,9 +800,9 @@ void Campaign::check_isolation_options() const {
     throw ConfigError("RunOptions::on_run cannot be used with isolate: the run's results stay in its worker process");
 }
 
-int Campaign::isolated_batch() const {
+int Campaign::isolated_batch(int to_run) const {
   if (!options_.isolate || options_.fail_fast) return 1;  // fail_fast: no run starts after a failure
-  return std::clamp(jobs_ / (8 * threads_), 1, 32);
+  return std::clamp(to_run / (8 * threads_), 1, 32);
 }
 
 void Campaign::take_isolated_outcome(IsolatedRunOutcome& outcome, RunReporter& reporter, Metrics& metrics) const {
@@ -686,7 +846,14 @@ std::string Campaign::error_report(const std::string& status, const std::string&
 }
 
 ExperimentResult Campaign::run() {
-  StagedResultsFolder folder(output_);  // refuses a folder that is not estgraph's before any run
+  if (resuming()) check_resumable();  // before the folder is touched
+  // Both refuse a folder that is not estgraph's before any run.
+  std::optional<StagedResultsFolder> staged;
+  if (resuming())
+    staged.emplace(output_, options_.resume_folder);
+  else
+    staged.emplace(output_, options_.fresh ? ResumableStaging::Remove : ResumableStaging::Refuse);
+  StagedResultsFolder& folder = *staged;
   if (!options_.quiet)
     for (const std::string& line : folder.removed_stale_folders()) std::fprintf(stderr, "%s\n", line.c_str());
   root_ = folder.staging();
@@ -743,8 +910,27 @@ void Campaign::execute(ExperimentResult& result) {
   result.runs_requested = jobs_;
   write_text_file(root_ / "graph.yaml", g_.graph.text);
   write_text_file(root_ / "resolved.yaml", resolved_yaml());
+  const std::vector<JournalRecord> kept = resuming() ? records_to_keep() : std::vector<JournalRecord>();
+  journal_ = std::make_unique<RunJournal>(root_ / kRunJournalName, kept);
+  // The jobs to run: all of them, or those the journal of a resumed campaign does not keep.
+  std::vector<int> todo_jobs;
+  if (resuming()) {
+    std::vector<bool> done(static_cast<std::size_t>(jobs_), false);
+    for (const JournalRecord& r : kept) done[static_cast<std::size_t>(r.job)] = true;
+    for (int j = 0; j < jobs_; ++j)
+      if (!done[static_cast<std::size_t>(j)]) todo_jobs.push_back(j);
+  }
+  const int to_run = resuming() ? static_cast<int>(todo_jobs.size()) : jobs_;
+  auto job_at = [&](int i) { return resuming() ? todo_jobs[static_cast<std::size_t>(i)] : i; };
+  result.runs_resumed = static_cast<int>(kept.size());
+  if (resuming()) {
+    const auto failed = std::count_if(kept.begin(), kept.end(), [](const JournalRecord& r) { return r.failed; });
+    note("resumed " + output_.string() + ": " + std::to_string(kept.size()) + " of " + std::to_string(jobs_) +
+         " runs done" + (failed > 0 ? " (" + std::to_string(failed) + " of them failed)" : std::string()) + ", " +
+         std::to_string(to_run) + " to run");
+  }
 
-  ProgressDisplay display(jobs_, ProgressDisplay::default_style(options_.quiet));
+  ProgressDisplay display(to_run, ProgressDisplay::default_style(options_.quiet));
   display_ = &display;
   std::atomic<int> next{0};
   std::atomic<bool> stop{false};
@@ -769,10 +955,47 @@ void Campaign::execute(ExperimentResult& result) {
       ++it->second.second;
     }
   };
+  auto merge_ready = [&] {  // under completion_mutex
+    for (auto it = pending.begin(); it != pending.end() && it->first == next_to_merge; it = pending.erase(it)) {
+      if (it->second) merge(*it->second);  // null: a failed run
+      ++next_to_merge;
+    }
+  };
+  // A campaign-level failure (the journal cannot be written): stop, rethrown after the threads.
+  auto fail_campaign = [&](std::exception_ptr error) {
+    std::lock_guard<std::mutex> lock(failure_mutex);
+    if (!failure) failure = error;
+    stop.store(true);
+  };
+  auto journal = [&](const std::function<JournalRecord()>& record) {
+    try {
+      journal_->append(record());
+      return true;
+    } catch (...) {
+      fail_campaign(std::current_exception());
+      return false;
+    }
+  };
+  for (const JournalRecord& r : kept) {  // the resumed runs, as if they had just ended
+    const std::size_t j = static_cast<std::size_t>(r.job);
+    if (r.failed) {
+      result.failures.push_back(failure_of(r));
+      pending.emplace(r.job, nullptr);
+      continue;
+    }
+    if (result.metrics.size() <= j) result.metrics.resize(j + 1);
+    result.metrics[j] = r.metrics;
+    auto reporter = std::make_unique<RunReporter>();
+    reporter->restore(r.warnings, r.counters);
+    pending.emplace(r.job, std::move(reporter));
+    ++completed_;
+  }
+  merge_ready();
 
   // One job: `produce` runs it (or takes what its worker process reported); false if this
   // thread should stop.
-  auto finish = [&](int job, const std::function<void(RunReporter&, Metrics&)>& produce) {
+  // `journaled`: a forked worker recorded the run if it completed.
+  auto finish = [&](int job, const std::function<void(RunReporter&, Metrics&)>& produce, bool journaled = false) {
     auto reporter = std::make_unique<RunReporter>(&display);
     Metrics metrics;
     try {
@@ -803,36 +1026,33 @@ void Campaign::execute(ExperimentResult& result) {
         failed = failure_of(job, e);
       }
       keep_failed_run_report(failed);
+      if (!journal([&] { return journal_record(failed); })) return false;
       {
         std::lock_guard<std::mutex> lock(completion_mutex);
         result.failures.push_back(failed);
         pending.emplace(job, nullptr);
-        for (auto it = pending.begin(); it != pending.end() && it->first == next_to_merge; it = pending.erase(it)) {
-          if (it->second) merge(*it->second);
-          ++next_to_merge;
-        }
+        merge_ready();
       }
       display.run_finished();
       return true;
     }
     if (cancelled()) return false;  // the run may have been cut short: do not count it
+    // Recorded once all its files are written: from here on the run counts as complete.
+    if (!journaled && !journal([&] { return journal_record(job, metrics, *reporter); })) return false;
     {
       std::lock_guard<std::mutex> lock(completion_mutex);
       const std::size_t j = static_cast<std::size_t>(job);
       if (result.metrics.size() <= j) result.metrics.resize(j + 1);
       result.metrics[j] = std::move(metrics);
       pending.emplace(job, std::move(reporter));
-      for (auto it = pending.begin(); it != pending.end() && it->first == next_to_merge; it = pending.erase(it)) {
-        if (it->second) merge(*it->second);  // null: a failed run
-        ++next_to_merge;
-      }
+      merge_ready();
     }
     ++completed_;
     display.run_finished();
     return true;
   };
 
-  const int batch = isolated_batch();
+  const int batch = isolated_batch(to_run);
   const std::size_t memory_limit =
       options_.max_memory_mib ? static_cast<std::size_t>(*options_.max_memory_mib) << 20 : 0;
   auto worker = [&] {
@@ -840,17 +1060,21 @@ void Campaign::execute(ExperimentResult& result) {
     const IsolatedRunBody isolated_body = [this, &outputs](int job, const IsolatedRunChannel& channel,
                                                            RunReporter& reporter, Metrics& metrics) {
       run_job(job, reporter, metrics, outputs, &channel);
+      // Recorded by the worker as soon as the run's files are written: the host hears of a
+      // worker's runs only when its batch ends, and a kill must cost no more than the runs in flight.
+      journal_->append_in_forked_process(journal_record(job, metrics, reporter));
     };
     while (!stop.load() && !cancelled()) {
       const int first = next.fetch_add(batch);
-      if (first >= jobs_) break;
+      if (first >= to_run) break;
       if (!options_.isolate) {
-        if (!finish(first, [&](RunReporter& reporter, Metrics& metrics) { run_job(first, reporter, metrics, outputs); }))
+        const int job = job_at(first);
+        if (!finish(job, [&](RunReporter& reporter, Metrics& metrics) { run_job(job, reporter, metrics, outputs); }))
           break;
         continue;
       }
       std::vector<int> todo;
-      for (int job = first; job < std::min(jobs_, first + batch); ++job) todo.push_back(job);
+      for (int i = first; i < std::min(to_run, first + batch); ++i) todo.push_back(job_at(i));
       bool go_on = true;
       while (go_on && !todo.empty() && !stop.load() && !cancelled()) {
         std::vector<IsolatedRunOutcome> outcomes;
@@ -866,7 +1090,7 @@ void Campaign::execute(ExperimentResult& result) {
         for (IsolatedRunOutcome& outcome : outcomes) {
           go_on = finish(outcome.job, [&](RunReporter& reporter, Metrics& metrics) {
             take_isolated_outcome(outcome, reporter, metrics);
-          });
+          }, /*journaled=*/true);
           if (!go_on) break;
         }
         todo.erase(todo.begin(), todo.begin() + static_cast<std::ptrdiff_t>(outcomes.size()));  // the rest: a new worker
@@ -901,6 +1125,7 @@ void Campaign::execute(ExperimentResult& result) {
   result.cancelled = cancelled() && failure == nullptr &&
                      result.runs_completed + static_cast<int>(result.failures.size()) < jobs_;
   if (failure) {
+    journal_.reset();
     display.finish("");
     if (failures > 1) {
       try {
@@ -921,6 +1146,9 @@ void Campaign::execute(ExperimentResult& result) {
     throw RunError(first_failure.message + (count > 1 ? " (all " + std::to_string(count) + " runs failed)" : std::string()),
                    first_failure.run, first_failure.node);
   }
+
+  journal_.reset();
+  if (!result.cancelled) sort_journal(root_ / kRunJournalName);  // the same whatever the schedule
 
   // Campaign-level summaries by the sinks (all runs, in order, with sweep labels).
   if (!result.cancelled) {
@@ -990,6 +1218,7 @@ void Campaign::execute(ExperimentResult& result) {
   write_text_file(root_ / "metrics.csv", metrics_csv(all_rows, sweep_parameter));
   if (!result.failures.empty()) write_text_file(root_ / "failed_runs.csv", failed_runs_csv(result.failures, g_.sweep.has_value()));
   write_text_file(root_ / "summary.json", summary_json(result, 0, jobs_));
+  write_text_file(root_ / "timing.json", timing_json(result));
 
   display.finish("");
   if (!options_.quiet)

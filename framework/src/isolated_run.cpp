@@ -1,5 +1,6 @@
 #include "estgraph/framework/isolated_run.hpp"
 
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -226,6 +227,7 @@ std::vector<IsolatedRunOutcome> run_isolated(const std::vector<int>& jobs, const
     std::lock_guard<std::mutex> lock(g_fork_mutex);
     if (::pipe(fds) != 0) throw Error(std::string("--isolate: cannot create a pipe to a worker: ") + std::strerror(errno));
     std::fflush(nullptr);  // else the worker's exit() would write the host's buffered output again
+    const pid_t host = ::getpid();
     pid = ::fork();
     if (pid < 0) {
       const int error = errno;
@@ -234,6 +236,9 @@ std::vector<IsolatedRunOutcome> run_isolated(const std::vector<int>& jobs, const
       throw Error(std::string("--isolate: cannot start a worker process (fork): ") + std::strerror(error));
     }
     if (pid == 0) {
+      // A worker must not outlive a killed host: it would go on writing into a results folder
+      // that a resumed campaign (--resume) has taken over.
+      if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != host) _exit(125);
       ::close(fds[0]);
       worker_main(fds[1], jobs, body, memory_limit_bytes, cancel);
     }

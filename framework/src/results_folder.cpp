@@ -27,11 +27,26 @@ std::string sweep_folder_name(int point, int points) {
   return buffer;
 }
 
+fs::path partial_file_name(const fs::path& path) {
+  return path.parent_path() / ("." + path.filename().string() + kPartialFileSuffix);
+}
+
 void write_text_file(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  const fs::path partial = partial_file_name(path);
+  std::ofstream out(partial, std::ios::binary | std::ios::trunc);
   out << text;
   out.close();
-  if (!out) throw Error("cannot write " + path.string());
+  if (!out) {
+    std::error_code ec;
+    fs::remove(partial, ec);
+    throw Error("cannot write " + path.string());
+  }
+  std::error_code ec;
+  fs::rename(partial, path, ec);
+  if (ec) {
+    fs::remove(partial, ec);
+    throw Error("cannot write " + path.string() + ": " + ec.message());
+  }
 }
 
 std::string format_csv_number(double x) {

@@ -15,6 +15,7 @@
 #include "estgraph/error.hpp"
 #include "estgraph/framework/results_folder.hpp"
 #include "estgraph/framework/results_marker.hpp"
+#include "estgraph/framework/run_journal.hpp"
 
 namespace estgraph::framework {
 
@@ -45,8 +46,9 @@ fs::path create_sibling(const fs::path& target, const std::string& kind) {
   throw ConfigError("cannot create a temporary folder next to " + target.string() + ": every name is taken");
 }
 
-/// The pid in a staging folder name ".<name>.estgraph-tmp-<pid>[-<n>]" of `target`, or 0.
-long staging_pid(const std::string& entry, const fs::path& target) {
+}  // namespace
+
+long staging_folder_pid(const std::string& entry, const fs::path& target) {
   const std::string prefix = "." + target.filename().string() + ".estgraph-" + kStagingKind + "-";
   if (entry.compare(0, prefix.size(), prefix) != 0) return 0;
   const std::string rest = entry.substr(prefix.size());
@@ -60,30 +62,45 @@ long staging_pid(const std::string& entry, const fs::path& target) {
   return std::stol(pid);
 }
 
-}  // namespace
-
-std::vector<std::string> remove_stale_staging_folders(const fs::path& target) {
-  std::vector<std::pair<fs::path, long>> stale;  // collected first: removing while iterating may skip entries
+std::vector<StaleStagingFolder> stale_staging_folders(const fs::path& target) {
+  std::vector<StaleStagingFolder> stale;
   std::error_code ec;
   for (const fs::directory_entry& entry : fs::directory_iterator(target.parent_path(), ec)) {
-    const long pid = staging_pid(entry.path().filename().string(), target);
+    const long pid = staging_folder_pid(entry.path().filename().string(), target);
     if (pid <= 0) continue;
     struct stat st {};
     if (::lstat(entry.path().c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) continue;  // not a link
     // Alive, or someone else's (EPERM): maybe a campaign running now.
     if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
     if (results_marker_state(entry.path()) != kStagingMarkerState) continue;
-    stale.emplace_back(entry.path(), pid);
+    StaleStagingFolder folder{entry.path(), pid, 0};
+    try {
+      folder.runs_complete = static_cast<int>(read_journal(entry.path() / kRunJournalName).records.size());
+    } catch (const std::exception&) {  // no journal (killed before it was made): nothing to resume
+    }
+    stale.push_back(std::move(folder));
   }
-  std::sort(stale.begin(), stale.end());
+  std::sort(stale.begin(), stale.end(),
+            [](const StaleStagingFolder& a, const StaleStagingFolder& b) { return a.folder < b.folder; });
+  return stale;
+}
+
+std::vector<std::string> remove_stale_staging_folders(const fs::path& target, ResumableStaging resumable) {
+  const std::vector<StaleStagingFolder> stale = stale_staging_folders(target);
+  if (resumable == ResumableStaging::Refuse)
+    for (const StaleStagingFolder& s : stale)
+      if (s.runs_complete > 0)
+        throw ConfigError(s.folder.string() + " holds a campaign of " + target.string() + " that did not finish (pid " +
+                          std::to_string(s.pid) + " is gone) after " + std::to_string(s.runs_complete) + " run" +
+                          (s.runs_complete == 1 ? "" : "s") + " completed; continue it with 'estgraph run --resume " +
+                          target.string() + "', or start over with --fresh (which deletes those runs)");
   std::vector<std::string> lines;
-  for (const auto& [folder, pid] : stale) {
+  for (const StaleStagingFolder& s : stale) {
     std::error_code removal;
-    fs::remove_all(folder, removal);
-    lines.push_back(removal ? "cannot remove stale staging folder " + folder.string() + " of a run (pid " +
-                                  std::to_string(pid) + ") that did not finish: " + removal.message()
-                            : "removed stale staging folder " + folder.string() + " of a run (pid " +
-                                  std::to_string(pid) + ") that did not finish");
+    fs::remove_all(s.folder, removal);
+    const std::string what = " stale staging folder " + s.folder.string() + " of a run (pid " + std::to_string(s.pid) +
+                             ") that did not finish";
+    lines.push_back(removal ? "cannot remove" + what + ": " + removal.message() : "removed" + what);
   }
   return lines;
 }
@@ -113,12 +130,13 @@ void replace_folder(const fs::path& source, const fs::path& destination) {
   fs::remove_all(aside, ec);
 }
 
-StagedResultsFolder::StagedResultsFolder(const fs::path& target) : target_(normalized_target(target)) {
+StagedResultsFolder::StagedResultsFolder(const fs::path& target, ResumableStaging resumable)
+    : target_(normalized_target(target)) {
   check_replaceable_results_folder(target_);
   std::error_code ec;
   fs::create_directories(target_.parent_path(), ec);
   if (ec) throw ConfigError("cannot create output folder " + target_.string() + ": " + ec.message());
-  removed_stale_ = remove_stale_staging_folders(target_);
+  removed_stale_ = remove_stale_staging_folders(target_, resumable);
   staging_ = create_sibling(target_, kStagingKind);
   // Marked at once, so that if this process is killed (kill -9, power loss) a later campaign
   // can tell the folder is estgraph's and clear it away.
@@ -129,6 +147,22 @@ StagedResultsFolder::StagedResultsFolder(const fs::path& target) : target_(norma
     fs::remove_all(staging_, ignored);
     throw;
   }
+}
+
+StagedResultsFolder::StagedResultsFolder(const fs::path& target, const fs::path& previous)
+    : target_(normalized_target(target)) {
+  check_replaceable_results_folder(target_);
+  // A name of our own first (it also tells a later campaign that this one is alive), then the
+  // previous folder moved onto it: rename() of a folder onto an empty one is atomic, so of two
+  // resumes of the same folder only one gets it.
+  staging_ = create_sibling(target_, kStagingKind);
+  if (::rename(previous.c_str(), staging_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::error_code ignored;
+    fs::remove(staging_, ignored);
+    throw ConfigError("cannot take over " + previous.string() + " to resume it: " + why);
+  }
+  write_results_marker(staging_, kStagingMarkerState);
 }
 
 StagedResultsFolder::~StagedResultsFolder() {

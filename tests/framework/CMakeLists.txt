@@ -50,6 +50,8 @@ estgraph_framework_test(test_framework_plugins plugin_loading_test.cpp)
 estgraph_framework_test(test_framework_runner runner_test.cpp)
 estgraph_framework_test(test_framework_cli cli_test.cpp)
 estgraph_framework_test(test_framework_results_folder results_folder_safety_test.cpp)
+# kill -9 and --resume of campaigns on the real executable (docs/campaigns.md).
+estgraph_framework_test(test_framework_resume resume_test.cpp)
 estgraph_framework_test(test_framework_input_limits input_limits_test.cpp)
 # Input files named by a graph, on the shipped readers (built-in plugin folder of the build tree).
 estgraph_framework_test(test_framework_input_files input_files_test.cpp)

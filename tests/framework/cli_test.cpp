@@ -50,6 +50,11 @@ std::string out(const std::string& name) { return "--out " + quote((kWork / name
 /// folder left by an older estgraph has no marker and would be refused.
 std::string fresh_out(const std::string& name) {
   for (const char* suffix : {"", ".failed", ".interrupted"}) fs::remove_all(kWork / (name + suffix));
+  // A campaign that crashed here (a test of one) left a resumable staging folder, which a new
+  // campaign of the folder would refuse to start over.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(kWork, ec))
+    if (e.path().filename().string().rfind("." + name + ".estgraph-tmp-", 0) == 0) fs::remove_all(e.path());
   return out(name);
 }
 
@@ -92,7 +97,7 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_OUTPUT(r, "^error: A subcommand is required");
   r = estgraph("run");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_OUTPUT(r, "^error: graph is required");
+  EXPECT_OUTPUT(r, "^error: run: a graph file is required \\(or --resume DIR\\)");
   r = estgraph("run toy_chain.yaml --threads -1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_OUTPUT(r, "--threads: Value -1 not in range 0 to 4096");
@@ -338,7 +343,7 @@ void expect_identical_campaigns(const std::string& graph, const std::string& nam
   std::map<std::string, std::string> a, b;
   for (const auto& [root, files] : {std::pair{kWork / (name + "_1"), &a}, std::pair{kWork / (name + "_2"), &b}})
     for (const auto& e : fs::recursive_directory_iterator(root))
-      if (e.is_regular_file() && e.path().filename() != "summary.json" && e.path().filename() != ".estgraph-results")
+      if (e.is_regular_file() && e.path().filename() != "timing.json")
         (*files)[fs::relative(e.path(), root).string()] = read(e.path());
   EXPECT_GE(a.size(), 20u * 2u + 3u);
   ASSERT_EQ(a.size(), b.size());
@@ -490,6 +495,12 @@ TEST(Cli, IsolatedCrashesFailTheirRunOnly) {
   const CliResult unisolated = estgraph("run faulty_campaign.yaml " + good() + " " + fresh_out("unisolated") +
                                         " --runs 6 --set kf.runs=[99] --set kf.crash_run=2 --set kf.crash=exit -q");
   EXPECT_EQ(unisolated.exit_code, 7) << unisolated.output;
+  // It left its completed runs for --resume (docs/campaigns.md).
+  const CliResult resumable = estgraph("run faulty_campaign.yaml " + good() + " " + out("unisolated") +
+                                       " --runs 6 --set kf.runs=[99] --set kf.crash_run=2 --set kf.crash=exit -q");
+  EXPECT_EQ(resumable.exit_code, 2) << resumable.output;
+  EXPECT_OUTPUT(resumable, "that did not finish \\(pid \\d+ is gone\\) after 2 runs completed; continue it with 'estgraph "
+                           "run --resume /\\S+/unisolated'");
   // With --fail-fast an isolated crash stops the campaign like an exception does.
   const CliResult fast = estgraph("run faulty_campaign.yaml " + good() + " " + fresh_out("isolated_fast") + six_runs +
                                   " --fail-fast");

@@ -19,6 +19,7 @@
 #include "estgraph/error.hpp"
 #include "estgraph/framework/experiment_runner.hpp"
 #include "estgraph/framework/results_marker.hpp"
+#include "estgraph/framework/run_journal.hpp"
 #include "estgraph/framework/staged_results_folder.hpp"
 #include "estgraph/output_file.hpp"
 
@@ -324,7 +325,9 @@ pid_t dead_pid() {
 
 TEST(ResultsFolderSafety, StagingFoldersOfKilledCampaignsAreRemovedAndNothingElse) {
   // A campaign killed with kill -9 leaves .out.estgraph-tmp-<pid> behind. The next campaign of
-  // `out` removes the ones that are estgraph's (marker "running") and whose process is gone.
+  // `out` removes the ones that are estgraph's (marker "running"), whose process is gone and
+  // that hold no completed run (no runs.journal record: a run's files without one are a run in
+  // flight; AKilledCampaignWithCompletedRunsIsNeverRemovedSilently has those).
   const fs::path parent = scratch("stale_staging");
   const fs::path out = parent / "out";
   const std::string dead = std::to_string(dead_pid());
@@ -365,6 +368,36 @@ TEST(ResultsFolderSafety, StagingFoldersOfKilledCampaignsAreRemovedAndNothingEls
         << printed;
   EXPECT_EQ(without(tree(parent), {"out"}), expected);
   EXPECT_EQ(fw::results_marker_state(out), "complete");
+}
+
+TEST(ResultsFolderSafety, AKilledCampaignWithCompletedRunsIsNeverRemovedSilently) {
+  // Its completed runs are what --resume continues from: a new campaign of the same folder
+  // refuses to start (naming it and both ways on), and removes it only when asked (--fresh).
+  const fs::path parent = scratch("resumable_staging");
+  const fs::path out = parent / "out";
+  const std::string dead = std::to_string(dead_pid());
+  const fs::path killed = parent / (".out.estgraph-tmp-" + dead);
+  fs::create_directories(killed / "runs" / "run-0000");
+  fw::write_results_marker(killed, fw::kStagingMarkerState);
+  fw::JournalRecord done;
+  done.job = 0;
+  done.files = {{"metrics.json", 2, 0}};
+  { fw::RunJournal journal(killed / fw::kRunJournalName, {done}); }
+  write(killed / "runs" / "run-0000" / "metrics.json", "{}");
+  const auto before = tree(parent);
+  EXPECT_EQ(message_of<estgraph::ConfigError>([&] { fw::StagedResultsFolder folder(out); }),
+            killed.string() + " holds a campaign of " + out.string() + " that did not finish (pid " + dead +
+                " is gone) after 1 run completed; continue it with 'estgraph run --resume " + out.string() +
+                "', or start over with --fresh (which deletes those runs)");
+  EXPECT_EQ(tree(parent), before);
+  const std::vector<fw::StaleStagingFolder> stale = fw::stale_staging_folders(out);
+  ASSERT_EQ(stale.size(), 1u);
+  EXPECT_EQ(stale[0].runs_complete, 1);
+  fw::StagedResultsFolder fresh(out, fw::ResumableStaging::Remove);
+  EXPECT_EQ(fresh.removed_stale_folders(),
+            std::vector<std::string>{"removed stale staging folder " + killed.string() + " of a run (pid " + dead +
+                                     ") that did not finish"});
+  EXPECT_FALSE(fs::exists(killed));
 }
 
 TEST(ResultsFolderSafety, AStagingFolderIsMarkedFromItsCreationOn) {

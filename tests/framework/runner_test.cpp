@@ -66,12 +66,11 @@ TEST(Runner, TwentyRunCampaignIsBitIdenticalWithOneAndTwoThreads) {
     }
   }
   auto a = tree(kWork / "det_1"), b = tree(kWork / "det_2");
-  a.erase("summary.json");  // holds the wall time and thread count
-  b.erase("summary.json");
-  a.erase(".estgraph-results");  // records summary.json's size
-  b.erase(".estgraph-results");
-  // graph, resolved, metrics.csv, campaign.txt + per run: metrics.json and 2 CSVs
-  EXPECT_EQ(a.size(), 4u + 20u * 3u);
+  a.erase("timing.json");  // the wall time and thread count (docs/campaigns.md)
+  b.erase("timing.json");
+  // graph, resolved, metrics.csv, summary.json, runs.journal, the marker, campaign.txt + per
+  // run: metrics.json and 2 CSVs
+  EXPECT_EQ(a.size(), 7u + 20u * 3u);
   EXPECT_EQ(a.size() + 1, b.size() + 1);
   for (const auto& [name, content] : a) EXPECT_EQ(content, b[name]) << name;
   // Runs differ from each other (seeds are per run).
@@ -291,8 +290,7 @@ TEST(Runner, AFailedRunIsRecordedAndTheOthersGoOn) {
     EXPECT_NE(summary.find("\"count\": 5,"), std::string::npos) << summary;
     EXPECT_EQ(read(out / "campaign.txt").substr(0, 8), "runs 5\n0") << read(out / "campaign.txt");
     auto files = tree(out);
-    files.erase("summary.json");
-    files.erase(".estgraph-results");
+    files.erase("timing.json");
     if (first.empty()) first = files;
     else EXPECT_EQ(files, first);
   }
@@ -372,10 +370,7 @@ TEST(Runner, IsolatedRunsAreIdenticalToInProcessRuns) {
   EXPECT_EQ(isolated.warnings, plain.warnings);  // they travel back from the workers
   EXPECT_EQ(isolated.counters, plain.counters);
   auto a = tree(kWork / "isolated_toy"), b = tree(kWork / "plain_toy");
-  for (auto* t : {&a, &b}) {
-    t->erase("summary.json");
-    t->erase(".estgraph-results");
-  }
+  for (auto* t : {&a, &b}) t->erase("timing.json");
   EXPECT_EQ(a, b);
 }
 

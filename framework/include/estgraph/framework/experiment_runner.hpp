@@ -20,6 +20,11 @@
 /// a crash inside a plugin fails that run only. The results folder is replaced only by a
 /// campaign that ran to its end (staged_results_folder.hpp).
 ///
+/// Resume (docs/campaigns.md): every run that ends is recorded in the folder's runs.journal
+/// (run_journal.hpp) once its files are written; RunOptions::resume_folder continues a killed
+/// or interrupted campaign from its journal, computing only the runs not recorded there, and
+/// the completed folder is byte-identical to an uninterrupted campaign's except timing.json.
+///
 /// Memory: what the host keeps per campaign (metrics, the table rows) grows with the runs
 /// completed, not with the runs requested; a campaign has at most kMaxCampaignRuns runs.
 
@@ -61,6 +66,18 @@ struct RunOptions {
   /// results, indexed like the graph's nodes; the pointers are valid during the call only.
   /// Not with isolate (the results live in the worker process).
   std::function<void(int run_index, const std::vector<ChainResult>& nodes)> on_run;
+  /// Continue the unfinished campaign in this folder (found by find_resumable_campaign(),
+  /// campaign_resume.hpp) instead of starting one; output_directory is then its target. The
+  /// runs its journal records as ended, whose files are as recorded, are kept; the others run.
+  /// Refused (ConfigError listing the changed keys) unless the campaign to run now has the
+  /// resolved.yaml stored in the folder: same graph, plugins and versions, runs, seed, --set.
+  std::filesystem::path resume_folder;
+  /// With resume_folder: run again the runs the journal records as failed (by default they
+  /// stay failed, as in the uninterrupted campaign).
+  bool retry_failed = false;
+  /// A killed campaign's staging folder that holds completed runs is removed instead of
+  /// refused (staged_results_folder.hpp).
+  bool fresh = false;
   /// Set (e.g. by a SIGINT handler) to stop: no new runs start and plugins see
   /// RunContext::cancelled(). May be null.
   const std::atomic<bool>* cancel = nullptr;
@@ -73,6 +90,7 @@ struct ExperimentResult {
   std::filesystem::path requested_directory;  ///< the results folder asked for (absolute)
   int runs_requested = 0;  ///< runs × sweep points
   int runs_completed = 0;
+  int runs_resumed = 0;  ///< of runs_completed + failures: taken from the journal of a resumed campaign
   /// Runs that failed (in job order); the campaign went on past them unless fail_fast.
   std::vector<RunFailure> failures;
   bool cancelled = false;
@@ -111,6 +129,13 @@ ExperimentResult run_validated_graph(const ValidatedGraph& graph, const RunOptio
 ValidatedGraph load_graph(const std::filesystem::path& graph, const std::vector<std::string>& sets,
                           const std::vector<std::filesystem::path>& plugin_paths,
                           std::vector<std::string>* warnings = nullptr);
+
+/// load_graph() of a graph's text, as if read from `file` (which names it in messages and
+/// whose folder anchors its relative paths); --resume reads the copy stored in the results folder.
+ValidatedGraph load_graph_text(const std::string& text, const std::filesystem::path& file,
+                               const std::vector<std::string>& sets,
+                               const std::vector<std::filesystem::path>& plugin_paths,
+                               std::vector<std::string>* warnings = nullptr);
 
 /// Seed of run `run` of a campaign and of node `node` in it (see the file comment).
 std::uint64_t run_seed(std::uint64_t master_seed, int run);

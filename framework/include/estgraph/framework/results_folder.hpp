@@ -8,17 +8,20 @@
 ///                             defaults); experiment settings; the per-run seeds
 ///     <out>/metrics.csv       one row per run (with a sweep: per run and sweep point),
 ///                             columns = metric names sorted, numbers as %.17g
-///     <out>/summary.json      mean/std/min/max per metric, run count, counters, warnings,
-///                             wall time
+///     <out>/summary.json      mean/std/min/max per metric, run count, counters, warnings
+///     <out>/timing.json       how it ran: threads, wall time (the only file that differs
+///                             from one run of the same campaign to the next)
+///     <out>/runs.journal      one line per run (run_journal.hpp), in job order
 ///     <out>/runs/run-0000/    each run's sink files + metrics.json
 ///     <out>/sweep-00/...      with a sweep: runs/, metrics.csv, summary.json per value
 ///
 /// A campaign is written beside <out> and moved into place when it succeeds
 /// (staged_results_folder.hpp); a failed one goes to <out>.failed with an error.txt.
 ///
-/// Everything except summary.json's timing (and the marker's record of summary.json's size)
-/// is a function of the graph and the seeds alone, so the folder is byte-identical whatever
-/// the number of threads.
+/// Everything except timing.json is a function of the graph and the seeds alone, so the folder
+/// is byte-identical whatever the number of threads, and whether the campaign was killed and
+/// resumed (--resume) or not. timing.json's numbers are padded to a fixed width so that its
+/// size, which the marker records, does not change either.
 
 #include <filesystem>
 #include <map>
@@ -34,7 +37,13 @@ std::string run_folder_name(int run, int runs);
 /// "sweep-03" (at least 2 digits).
 std::string sweep_folder_name(int point, int points);
 
-/// Writes a file in one go; throws Error naming the path on failure.
+/// What a file is called while write_text_file() writes it: ".<name>.estgraph-partial".
+inline constexpr const char* kPartialFileSuffix = ".estgraph-partial";
+std::filesystem::path partial_file_name(const std::filesystem::path& path);
+
+/// Writes a file atomically: into partial_file_name(path), then renamed over `path`, so that a
+/// reader (or a resumed campaign) sees the old file or the whole new one, never a part.
+/// Not fsync'ed (run_journal.hpp says why). Throws Error naming the path on failure.
 void write_text_file(const std::filesystem::path& path, const std::string& text);
 
 /// "%.17g", with "nan", "inf", "-inf" for non-finite numbers (CSV).

@@ -13,8 +13,11 @@
 /// campaign starts and again just before the swap, since a campaign may run for hours.
 ///
 /// The staging folder carries a marker of state "running" from its creation on. A campaign
-/// that was killed (kill -9, power loss) leaves it behind; the next campaign of the same
-/// results folder removes it (remove_stale_staging_folders).
+/// that was killed (kill -9, power loss) leaves it behind. If it holds completed runs (its
+/// runs.journal has records) it is resumable: `estgraph run --resume` continues it
+/// (campaign_resume.hpp), and a new campaign of the same results folder refuses to start
+/// rather than lose them, unless asked to (--fresh). One without completed runs is removed by
+/// the next campaign (remove_stale_staging_folders).
 
 #include <filesystem>
 #include <string>
@@ -25,21 +28,48 @@ namespace estgraph::framework {
 /// The marker state of a staging folder whose campaign has neither finished nor failed.
 inline constexpr const char* kStagingMarkerState = "running";
 
-/// Removes the staging folders .<name>.estgraph-tmp-<pid>[-<n>] next to `target` that are
-/// estgraph's and abandoned: a real folder (not a symbolic link) whose marker says "running"
-/// and whose process no longer exists (kill(pid, 0) fails with ESRCH). A folder of a live
-/// process (or another user's: EPERM), one without the marker, and one a finished campaign
-/// kept (marker "complete", "failed", "interrupted": the host named it as holding results) are
-/// left alone. Returns one line per folder removed (or that could not be), for the host to print:
+/// A staging folder of `target` whose campaign was killed: estgraph's and abandoned, i.e. a
+/// real folder (not a symbolic link) named .<name>.estgraph-tmp-<pid>[-<n>] whose marker says
+/// "running" and whose process no longer exists (kill(pid, 0) fails with ESRCH). A folder of a
+/// live process (or another user's: EPERM), one without the marker, and one a finished
+/// campaign kept (marker "complete", "failed", "interrupted": the host named it as holding
+/// results) are not stale.
+struct StaleStagingFolder {
+  std::filesystem::path folder;
+  long pid = 0;
+  int runs_complete = 0;  ///< valid records in its runs.journal (0: nothing to resume)
+};
+/// The stale staging folders of `target`, sorted by name.
+std::vector<StaleStagingFolder> stale_staging_folders(const std::filesystem::path& target);
+
+/// The pid in a staging folder name ".<name>.estgraph-tmp-<pid>[-<n>]" of `target`, or 0.
+long staging_folder_pid(const std::string& entry, const std::filesystem::path& target);
+
+/// What to do with a killed campaign's staging folder that holds completed runs.
+enum class ResumableStaging {
+  Refuse,  ///< throw ConfigError naming it and saying how to resume it or start over (--fresh)
+  Remove,  ///< remove it like one without completed runs (--fresh)
+};
+
+/// Removes the stale staging folders of `target` (see StaleStagingFolder); one holding
+/// completed runs only with ResumableStaging::Remove, else it throws ConfigError before
+/// removing anything. Returns one line per folder removed (or that could not be), for the host
+/// to print:
 ///   "removed stale staging folder /r/.out.estgraph-tmp-4242 of a run (pid 4242) that did not finish"
-std::vector<std::string> remove_stale_staging_folders(const std::filesystem::path& target);
+std::vector<std::string> remove_stale_staging_folders(const std::filesystem::path& target,
+                                                      ResumableStaging resumable = ResumableStaging::Refuse);
 
 class StagedResultsFolder {
  public:
   /// Refuses (ConfigError) a `target` that is not estgraph's to replace, before anything is
   /// written; then creates the parent folders, removes the abandoned staging folders of
   /// `target` (removed_stale_folders()) and creates the staging folder.
-  explicit StagedResultsFolder(const std::filesystem::path& target);
+  explicit StagedResultsFolder(const std::filesystem::path& target,
+                               ResumableStaging resumable = ResumableStaging::Refuse);
+  /// Continues the campaign kept in `previous` (a killed campaign's staging folder, or
+  /// <target>.interrupted): claims it by renaming it to this process's staging folder (so
+  /// that two resumes cannot both take it) and marks it "running" again. Its files stay.
+  StagedResultsFolder(const std::filesystem::path& target, const std::filesystem::path& previous);
   /// Removes the staging folder if the campaign was neither committed nor kept.
   ~StagedResultsFolder();
   StagedResultsFolder(const StagedResultsFolder&) = delete;

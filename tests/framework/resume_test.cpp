@@ -1,0 +1,534 @@
+// Resuming killed campaigns (issue 13, docs/campaigns.md): the real `estgraph` executable is
+// killed with SIGKILL at random moments, several times, each `--resume` killed in turn, then
+// resumed to the end. The completed folder must be byte-identical to an uninterrupted
+// campaign's (every file but timing.json), and each resume may recompute at most the runs that
+// were in flight when the process died. Bad inputs to --resume each give one clear error.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "estgraph/framework/experiment_runner.hpp"
+#include "estgraph/framework/run_journal.hpp"
+
+namespace fw = estgraph::framework;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kGraphs = ESTGRAPH_FRAMEWORK_GRAPHS;
+const fs::path kGood = fs::path(ESTGRAPH_TEST_PLUGIN_DIR) / "good";
+const fs::path kWork = fs::path(ESTGRAPH_TEST_WORK_DIR) / "resume";
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+/// A fresh folder for one test's results folders.
+fs::path scratch(const std::string& name) {
+  const fs::path folder = kWork / name;
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  return folder;
+}
+
+/// Every file and folder under `root`, relative path -> contents ("<folder>" for a folder).
+std::map<std::string, std::string> tree(const fs::path& root) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    const std::string name = e.path().lexically_relative(root).generic_string();
+    out[name] = e.is_directory() ? std::string("<folder>") : read(e.path());
+  }
+  return out;
+}
+
+/// The recursive byte comparison: equal trees but for timing.json (docs/campaigns.md).
+void expect_identical_results(const fs::path& resumed, const fs::path& reference) {
+  auto a = tree(resumed), b = tree(reference);
+  ASSERT_EQ(a.erase("timing.json"), 1u);
+  ASSERT_EQ(b.erase("timing.json"), 1u);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [name, content] : b) {
+    const auto it = a.find(name);
+    ASSERT_NE(it, a.end()) << name << " is missing in " << resumed;
+    EXPECT_TRUE(it->second == content) << name << " differs from the uninterrupted campaign's";
+  }
+}
+
+struct Exit {
+  int code = -1;  // exit status, or 128 + signal
+  std::string output;
+};
+
+/// Starts estgraph (in the graphs folder, ESTGRAPH_PLUGIN_PATH unset) with stdout and stderr
+/// going to `log`.
+pid_t spawn(const std::vector<std::string>& arguments, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    if (::chdir(kGraphs.c_str()) != 0) ::_exit(126);
+    ::unsetenv("ESTGRAPH_PLUGIN_PATH");
+    std::vector<char*> argv{const_cast<char*>(ESTGRAPH_EXECUTABLE)};
+    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(ESTGRAPH_EXECUTABLE, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+Exit estgraph(const std::vector<std::string>& arguments, const fs::path& log) {
+  Exit e;
+  e.code = wait_for(spawn(arguments, log));
+  e.output = read(log);
+  return e;
+}
+
+#define EXPECT_OUTPUT(result, pattern) \
+  EXPECT_TRUE(std::regex_search((result).output, std::regex(pattern))) << "pattern: " << (pattern) << "\noutput:\n" << (result).output
+
+/// Journal lines that are whole (a torn last line has no end of line), without the header.
+int journaled(const fs::path& staging) {
+  const std::string text = read(staging / fw::kRunJournalName);
+  return std::max(0, static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1);
+}
+
+/// Runs whose files were all written: metrics.json is the last a run writes (by rename), and
+/// error.txt the last of a failed run.
+int finished_run_folders(const fs::path& staging) {
+  int count = 0;
+  for (const auto& e : fs::recursive_directory_iterator(staging))
+    if ((e.path().filename() == "metrics.json" || e.path().filename() == "error.txt") &&
+        e.path().parent_path().filename().string().rfind("run-", 0) == 0)
+      ++count;
+  return count;
+}
+
+fs::path staging_of(const fs::path& out, pid_t pid) {
+  return out.parent_path() / ("." + out.filename().string() + ".estgraph-tmp-" + std::to_string(pid));
+}
+
+struct Killed {
+  fs::path staging;
+  int journaled = 0;  ///< runs recorded when it died
+  int finished = 0;   ///< runs whose files were complete when it died
+  std::string output;
+};
+
+/// Starts `arguments`, waits until the journal of its staging folder records `at_least` runs,
+/// then after a random 0-2 ms kills it with SIGKILL.
+Killed kill_at(const std::vector<std::string>& arguments, const fs::path& out, int at_least, std::mt19937& random,
+               const fs::path& log) {
+  const pid_t pid = spawn(arguments, log);
+  const fs::path staging = staging_of(out, pid);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (journaled(staging) < at_least) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      ADD_FAILURE() << "the campaign ended before it could be killed:\n" << read(log);
+      return {};
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(pid, SIGKILL);
+      ADD_FAILURE() << "the campaign did not reach " << at_least << " runs within 60 s";
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(0, 2000)(random)));
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(wait_for(pid), 128 + SIGKILL);
+  // --isolate: the workers die with the host (PR_SET_PDEATHSIG); give them the moment it takes.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  Killed k;
+  k.staging = staging;
+  k.journaled = journaled(staging);
+  k.finished = finished_run_folders(staging);
+  k.output = read(log);
+  return k;
+}
+
+/// "resumed DIR: N of T runs done..., M to run" -> (N, M).
+std::pair<int, int> resumed_counts(const std::string& output) {
+  std::smatch m;
+  if (!std::regex_search(output, m, std::regex("resumed \\S+: (\\d+) of (\\d+) runs done[^,]*, (\\d+) to run")))
+    return {-1, -1};
+  return {std::stoi(m[1]), std::stoi(m[3])};
+}
+
+/// The kill -9 scenario: an uninterrupted reference; then the campaign killed, each of
+/// `kills - 1` resumes killed too, a final resume to the end; identical results; each resume
+/// recomputes at most the runs in flight.
+void kill_and_resume(const std::string& name, const std::vector<std::string>& campaign, int total, int threads,
+                     int kills, int expected_exit, unsigned seed) {
+  const fs::path folder = scratch(name);
+  const fs::path reference = folder / "reference", out = folder / "out";
+  std::vector<std::string> plugins{"--plugin-path", kGood.string()};
+  auto with = [&](std::vector<std::string> a, const std::vector<std::string>& more) {
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  const Exit ref = estgraph(with(with(campaign, plugins), {"--out", reference.string(), "-q"}), folder / "reference.log");
+  ASSERT_EQ(ref.code, expected_exit) << ref.output;
+
+  std::mt19937 random(seed);
+  const bool isolate = std::find(campaign.begin(), campaign.end(), "--isolate") != campaign.end();
+  std::vector<std::string> command = with(with(campaign, plugins), {"--out", out.string()});
+  Killed before;  // what the previous process left when it was killed
+  for (int k = 0; k <= kills; ++k) {
+    Exit exit;
+    if (k < kills) {
+      // Somewhere in the first 60 % of what is left, so that the kill lands before the end.
+      const int at_least = before.journaled + 1 + std::uniform_int_distribution<int>(0, (total - before.journaled) * 6 / 10)(random);
+      Killed killed = kill_at(command, out, at_least, random, folder / ("kill" + std::to_string(k) + ".log"));
+      ASSERT_FALSE(killed.staging.empty());
+      EXPECT_GE(killed.journaled, at_least);
+      EXPECT_GE(killed.finished, killed.journaled - threads);  // the files come before the record
+      exit.output = killed.output;
+      if (k > 0) {
+        const auto [resumed, to_run] = resumed_counts(exit.output);
+        // Only what was in flight is computed again: at most one run per thread whose files
+        // were written but which was not yet recorded.
+        EXPECT_GE(resumed, before.journaled) << exit.output;
+        EXPECT_LE(to_run, total - before.finished + threads) << exit.output;
+        EXPECT_EQ(resumed + to_run, total) << exit.output;
+      }
+      before = killed;
+    } else {
+      exit = estgraph(command, folder / "final.log");
+      ASSERT_EQ(exit.code, expected_exit) << exit.output;
+      const auto [resumed, to_run] = resumed_counts(exit.output);
+      EXPECT_GE(resumed, before.journaled) << exit.output;
+      EXPECT_LE(to_run, total - before.finished + threads) << exit.output;
+      EXPECT_EQ(resumed + to_run, total) << exit.output;
+      const std::string timing = read(out / "timing.json");
+      EXPECT_TRUE(std::regex_search(timing, std::regex("\"runs_resumed\": +" + std::to_string(resumed) + ",")))
+          << timing;
+    }
+    command = with({"run", "--resume", out.string(), "--threads", std::to_string(k % 2 ? threads : 1)}, plugins);
+    if (isolate) command.push_back("--isolate");
+  }
+  expect_identical_results(out, reference);
+  for (const auto& e : fs::directory_iterator(folder))  // no staging folder is left behind
+    EXPECT_EQ(e.path().filename().string().find(".estgraph-tmp-"), std::string::npos) << e.path();
+}
+
+TEST(Resume, KilledThreeTimesAtRandomThenResumedIsByteIdentical) {
+  // toy_chain: linear-Gaussian random walk, Kalman filter, CSV sink; 200 runs on 2 threads
+  // (the resumes alternate 2 and 1 threads).
+  kill_and_resume("chain", {"run", "toy_chain.yaml", "--runs", "200", "--threads", "2", "--set", "data.epochs=1500"},
+                  200, 2, 3, 0, 20261224u);
+}
+
+TEST(Resume, IsolatedCampaignWithFailedRunsKilledAndResumedIsByteIdentical) {
+  // faulty_campaign: runs 17 and 123 throw, run 60 segfaults; with --isolate 197 complete. The
+  // failed runs are outcomes: recorded, not run again on resume, listed as in the original.
+  kill_and_resume("faulty", {"run", "faulty_campaign.yaml", "--isolate", "--threads", "2", "--set", "data.epochs=1500"},
+                  200, 2, 3, 3, 77u);
+}
+
+TEST(Resume, SweepKilledAndResumedIsByteIdentical) {
+  kill_and_resume("sweep", {"run", "toy_sweep.yaml", "--runs", "40", "--threads", "2", "--set", "data.epochs=2000"},
+                  120, 2, 2, 0, 5u);
+}
+
+TEST(Resume, LearnerCampaignKilledAndResumedIsByteIdentical) {
+  kill_and_resume("learner", {"run", "toy_learner.yaml", "--runs", "60", "--threads", "2"}, 60, 2, 2, 0, 11u);
+}
+
+// ---- bad inputs and edge cases (deterministic: the campaign kills itself at a given run) -----
+
+/// A campaign of `graph` killed with SIGKILL right after run `kill_run` wrote its files (from
+/// RunOptions::on_run, i.e. before the run is recorded: it is in flight). One thread, so runs
+/// 0 .. kill_run - 1 are recorded. Returns the staging folder.
+fs::path killed_campaign(const fs::path& graph, const fs::path& out, int runs, int kill_run,
+                         const std::vector<std::string>& sets = {}) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    fw::RunOptions o;
+    o.output_directory = out;
+    o.runs = runs;
+    o.threads = 1;
+    o.quiet = true;
+    o.on_run = [kill_run](int run, const std::vector<estgraph::ChainResult>&) {
+      if (run == kill_run) ::raise(SIGKILL);
+    };
+    try {
+      fw::run_validated_graph(fw::load_graph(graph, sets, {kGood}), o);
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  EXPECT_EQ(wait_for(pid), 128 + SIGKILL);
+  return staging_of(out, pid);
+}
+
+std::vector<std::string> resume(const fs::path& out, std::vector<std::string> more = {}) {
+  std::vector<std::string> a{"run", "--resume", out.string(), "--plugin-path", kGood.string()};
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
+Exit reference_campaign(const fs::path& folder, const std::string& graph, int runs) {
+  return estgraph({"run", graph, "--runs", std::to_string(runs), "--plugin-path", kGood.string(), "--out",
+                   (folder / "reference").string(), "-q"},
+                  folder / "reference.log");
+}
+
+TEST(Resume, InFlightRunIsRecomputedAndTheOthersAreNot) {
+  const fs::path folder = scratch("in_flight");
+  ASSERT_EQ(reference_campaign(folder, "toy_chain.yaml", 12).code, 0);
+  const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 12, 5);
+  EXPECT_EQ(journaled(staging), 5);
+  EXPECT_TRUE(fs::exists(staging / "runs" / "run-0005" / "metrics.json"));  // written, not recorded
+  const Exit r = estgraph(resume(folder / "out"), folder / "resume.log");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_OUTPUT(r, "resumed /\\S+/in_flight/out: 5 of 12 runs done, 7 to run\n");
+  EXPECT_FALSE(fs::exists(staging));
+  expect_identical_results(folder / "out", folder / "reference");
+}
+
+TEST(Resume, ATruncatedRunFileIsDetectedAndThatRunRecomputed) {
+  const fs::path folder = scratch("truncated");
+  ASSERT_EQ(reference_campaign(folder, "toy_chain.yaml", 12).code, 0);
+  const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 12, 8);
+  const fs::path file = staging / "runs" / "run-0003" / "kf.csv";
+  const std::string text = read(file);
+  ASSERT_GT(text.size(), 100u);
+  fs::resize_file(file, 40);  // half-written, as after a power loss
+  const Exit r = estgraph(resume(folder / "out"), folder / "resume.log");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_OUTPUT(r, "note: run 3, /\\S+/runs/run-0003: kf\\.csv has 40 bytes, the journal recorded " +
+                       std::to_string(text.size()) + "; the run runs again\n");
+  EXPECT_OUTPUT(r, "resumed /\\S+: 7 of 12 runs done, 5 to run\n");
+  expect_identical_results(folder / "out", folder / "reference");
+}
+
+TEST(Resume, ATornJournalLineCountsAsNotDone) {
+  const fs::path folder = scratch("torn");
+  ASSERT_EQ(reference_campaign(folder, "toy_chain.yaml", 12).code, 0);
+  const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 12, 6);
+  // What a write cut short by SIGKILL leaves: the start of run 6's line, no end of line.
+  std::ofstream(staging / fw::kRunJournalName, std::ios::app) << "R\t6\t2\tkf.csv\t25";
+  const Exit r = estgraph(resume(folder / "out"), folder / "resume.log");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_OUTPUT(r, "note: /\\S+/runs\\.journal line 8 is torn \\(no end of line\\)");
+  EXPECT_OUTPUT(r, "resumed /\\S+: 6 of 12 runs done, 6 to run\n");
+  expect_identical_results(folder / "out", folder / "reference");
+  // A line whose bytes changed fails its checksum: the runs from it on run again.
+  const fs::path staging2 = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out2", 12, 6);
+  std::string text = read(staging2 / fw::kRunJournalName);
+  const std::size_t third = text.find("\nR\t2\t");
+  ASSERT_NE(third, std::string::npos);
+  text[third + 20] ^= 1;
+  write(staging2 / fw::kRunJournalName, text);
+  const Exit r2 = estgraph(resume(folder / "out2"), folder / "resume2.log");
+  ASSERT_EQ(r2.code, 0) << r2.output;
+  EXPECT_OUTPUT(r2, "line 4 fails its checksum");
+  EXPECT_OUTPUT(r2, "resumed /\\S+: 2 of 12 runs done, 10 to run\n");
+  expect_identical_results(folder / "out2", folder / "reference");
+}
+
+TEST(Resume, FailedRunsStayFailedUnlessRetried) {
+  // throwing.yaml: 6 runs, run 3 throws. Killed in run 4 (after run 3 was recorded as failed).
+  const fs::path folder = scratch("retry");
+  const Exit ref = estgraph({"run", "throwing.yaml", "--plugin-path", kGood.string(), "--out",
+                             (folder / "reference").string(), "-q"},
+                            folder / "reference.log");
+  ASSERT_EQ(ref.code, 3) << ref.output;
+  killed_campaign(kGraphs / "throwing.yaml", folder / "out", 6, 4);
+  const Exit kept = estgraph(resume(folder / "out"), folder / "resume.log");
+  EXPECT_EQ(kept.code, 3) << kept.output;
+  EXPECT_OUTPUT(kept, "resumed /\\S+: 4 of 6 runs done \\(1 of them failed\\), 2 to run\n");
+  EXPECT_OUTPUT(kept, "1 of 6 runs failed: run 3, node 'kf' \\(filter.throwing 6.6.6\\): deliberate failure in run 3");
+  expect_identical_results(folder / "out", folder / "reference");
+
+  killed_campaign(kGraphs / "throwing.yaml", folder / "retried", 6, 4);
+  const Exit retried = estgraph(resume(folder / "retried", {"--retry-failed"}), folder / "retried.log");
+  EXPECT_EQ(retried.code, 3) << retried.output;  // it fails again: the same seed, the same data
+  EXPECT_OUTPUT(retried, "resumed /\\S+: 3 of 6 runs done, 3 to run\n");
+  expect_identical_results(folder / "retried", folder / "reference");
+  const Exit usage = estgraph({"run", "throwing.yaml", "--retry-failed"}, folder / "usage.log");
+  EXPECT_EQ(usage.code, 2);
+  EXPECT_OUTPUT(usage, "--retry-failed requires --resume");
+}
+
+TEST(Resume, ACompletedFolderHasNothingToResume) {
+  const fs::path folder = scratch("complete");
+  ASSERT_EQ(reference_campaign(folder, "toy_chain.yaml", 4).code, 0);
+  const auto before = tree(folder / "reference");
+  const Exit r = estgraph(resume(folder / "reference"), folder / "resume.log");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_OUTPUT(r, "^\\S+/reference holds a completed campaign: nothing to resume \\(run the graph again to start anew\\)\n$");
+  EXPECT_EQ(tree(folder / "reference"), before);
+}
+
+TEST(Resume, MissingOrForeignFoldersAreRefused) {
+  const fs::path folder = scratch("refused");
+  Exit r = estgraph(resume(folder / "nothing"), folder / "missing.log");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT(r, "^error: --resume /\\S+/nothing: no such folder, and no killed or interrupted campaign of it beside "
+                   "it \\(\\.nothing\\.estgraph-tmp-<pid> or nothing\\.interrupted\\)\n$");
+  fs::create_directories(folder / "mine");
+  write(folder / "mine" / "notes.txt", "mine");
+  r = estgraph(resume(folder / "mine"), folder / "foreign.log");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT(r, "^error: --resume /\\S+/mine is not an estgraph results folder \\(no readable \\.estgraph-results "
+                   "marker\\), and no killed or interrupted campaign of it was found beside it\n$");
+  EXPECT_EQ(read(folder / "mine" / "notes.txt"), "mine");
+  // A staging folder without what a campaign writes first.
+  const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "broken", 4, 1);
+  fs::remove(staging / "resolved.yaml");
+  r = estgraph(resume(folder / "broken"), folder / "broken.log");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT(r, "^error: " + staging.string() +
+                       " is not an estgraph results folder that can be resumed: it has no readable resolved\\.yaml\n$");
+  EXPECT_TRUE(fs::exists(staging / "runs.journal"));  // left as it was
+  // A graph and --out that are not the campaign's.
+  const fs::path other = killed_campaign(kGraphs / "toy_chain.yaml", folder / "other", 4, 1);
+  r = estgraph(resume(folder / "other", {"--out", (folder / "elsewhere").string()}), folder / "out.log");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT(r, "^error: --resume DIR continues the campaign of results folder DIR; --out cannot move it");
+  r = estgraph({"run", "throwing.yaml", "--resume", (folder / "other").string(), "--plugin-path", kGood.string()},
+               folder / "graph.log");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT(r, "^error: --resume \\S+: the campaign there was started from /\\S+/toy_chain\\.yaml, not "
+                   "throwing\\.yaml; leave the graph out");
+  EXPECT_TRUE(fs::exists(other / "runs.journal"));
+}
+
+TEST(Resume, AChangedGraphIsRefusedWithTheDifference) {
+  const fs::path folder = scratch("changed_graph");
+  const fs::path graph = folder / "chain.yaml";
+  fs::copy_file(kGraphs / "toy_chain.yaml", graph);
+  const fs::path staging = killed_campaign(graph, folder / "out", 10, 4);
+  std::string text = read(graph);
+  text.replace(text.find("q: 1.0"), 6, "q: 2.0");
+  write(graph, text);
+  const auto before = tree(staging);
+  const Exit r = estgraph(resume(folder / "out"), folder / "resume.log");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT(r, "^error: cannot resume " + staging.string() + ": its graph " + graph.string() +
+                       " changed since the campaign started \\(--- as started, stored in " + staging.string() +
+                       "/graph\\.yaml; \\+\\+\\+ now\\):\n  -nodes\\.model\\.params\\.q: 1\\.0\n  "
+                       "\\+nodes\\.model\\.params\\.q: 2\\.0\nrestore the graph to resume, or run the changed graph as a "
+                       "new campaign\n$");
+  EXPECT_EQ(tree(staging), before);  // nothing touched
+  // Comments do not change the campaign.
+  text.replace(text.find("q: 2.0"), 6, "q: 1.0");
+  write(graph, "# a comment added later\n" + text);
+  const Exit resumed = estgraph(resume(folder / "out"), folder / "resumed.log");
+  EXPECT_EQ(resumed.code, 0) << resumed.output;
+}
+
+TEST(Resume, AChangedPluginVersionIsRefusedWithTheDifference) {
+  // The campaign ran with filter.toy_kalman 0.3.0 (as its resolved.yaml records); 0.3.1 is
+  // installed now.
+  const fs::path folder = scratch("changed_plugin");
+  const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 10, 4);
+  std::string resolved = read(staging / "resolved.yaml");
+  const std::string installed = "plugin: filter.toy_kalman\n    kind: filter\n    version: \"0.3.1\"";
+  ASSERT_NE(resolved.find(installed), std::string::npos) << resolved;
+  resolved.replace(resolved.find(installed), installed.size(),
+                   "plugin: filter.toy_kalman\n    kind: filter\n    version: \"0.3.0\"");
+  write(staging / "resolved.yaml", resolved);
+  const Exit r = estgraph(resume(folder / "out"), folder / "resume.log");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT(r, "^error: cannot resume " + staging.string() +
+                       ": the campaign it would run now differs from the one started there \\(--- started, as in " +
+                       staging.string() + "/resolved\\.yaml; \\+\\+\\+ now\\):\n  -nodes\\.kf\\.version: 0\\.3\\.0\n  "
+                       "\\+nodes\\.kf\\.version: 0\\.3\\.1\n--runs, --seed and --set must be those of the campaign");
+  EXPECT_TRUE(fs::exists(staging / "runs.journal"));
+}
+
+TEST(Resume, DifferentRunsSeedOrSetAreRefusedWithTheDifference) {
+  const fs::path folder = scratch("changed_options");
+  const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 10, 4, {"kf.warn=false"});
+  Exit r = estgraph(resume(folder / "out", {"--runs", "20"}), folder / "runs.log");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT(r, "\n  -experiment\\.runs: 10\n  \\+experiment\\.runs: 20\n");
+  r = estgraph(resume(folder / "out", {"--seed", "7"}), folder / "seed.log");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT(r, "\n  -experiment\\.seed: 12345\n  \\+experiment\\.seed: 7\n");
+  r = estgraph(resume(folder / "out", {"--set", "kf.warn=true"}), folder / "set.log");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT(r, "\n  -nodes\\.kf\\.params\\.warn: false\n  \\+nodes\\.kf\\.params\\.warn: true\n  -overrides: "
+                   "\\[kf\\.warn=false\\]\n  \\+overrides: \\[kf\\.warn=true\\]\n");
+  EXPECT_TRUE(fs::exists(staging / "runs.journal"));
+  // The same values as the campaign's are no change.
+  r = estgraph(resume(folder / "out", {"--runs", "10", "--seed", "12345", "--set", "kf.warn=false"}), folder / "same.log");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_OUTPUT(r, "resumed /\\S+: 4 of 10 runs done, 6 to run\n");
+}
+
+TEST(Resume, APlainRunDoesNotThrowAwayAKilledCampaignsRuns) {
+  const fs::path folder = scratch("plain_run");
+  const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 10, 4);
+  const auto before = tree(staging);
+  const std::vector<std::string> run{"run", "toy_chain.yaml", "--runs", "10", "--plugin-path", kGood.string(),
+                                     "--out", (folder / "out").string()};
+  Exit r = estgraph(run, folder / "plain.log");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_OUTPUT(r, "^error: " + staging.string() + " holds a campaign of /\\S+/plain_run/out that did not finish \\(pid \\d+ "
+                       "is gone\\) after 4 runs completed; continue it with 'estgraph run --resume /\\S+/plain_run/out', "
+                       "or start over with --fresh \\(which deletes those runs\\)\n$");
+  EXPECT_EQ(tree(staging), before);
+  std::vector<std::string> fresh = run;
+  fresh.push_back("--fresh");
+  r = estgraph(fresh, folder / "fresh.log");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_OUTPUT(r, "removed stale staging folder " + staging.string() + " of a run \\(pid \\d+\\) that did not finish\n");
+  EXPECT_FALSE(fs::exists(staging));
+  const Exit both = estgraph({"run", "--resume", (folder / "out").string(), "--fresh"}, folder / "both.log");
+  EXPECT_EQ(both.code, 2);
+  EXPECT_OUTPUT(both, "^error: --resume excludes --fresh");
+}
+
+TEST(Resume, AnInterruptedCampaignIsResumedToo) {
+  // Ctrl-C keeps the runs done in DIR.interrupted; --resume DIR continues from there.
+  const fs::path folder = scratch("interrupted");
+  ASSERT_EQ(reference_campaign(folder, "toy_chain.yaml", 10).code, 0);
+  std::atomic<bool> cancel{false};
+  fw::RunOptions o;
+  o.output_directory = folder / "out";
+  o.runs = 10;
+  o.threads = 1;
+  o.quiet = true;
+  o.cancel = &cancel;
+  o.on_run = [&](int run, const std::vector<estgraph::ChainResult>&) {
+    if (run == 6) cancel = true;
+  };
+  const fw::ExperimentResult cut = fw::run_validated_graph(fw::load_graph(kGraphs / "toy_chain.yaml", {}, {kGood}), o);
+  ASSERT_TRUE(cut.cancelled);
+  ASSERT_TRUE(fs::exists(folder / "out.interrupted" / "error.txt"));
+  const Exit r = estgraph(resume(folder / "out"), folder / "resume.log");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_OUTPUT(r, "resumed /\\S+: 6 of 10 runs done, 4 to run\n");
+  EXPECT_FALSE(fs::exists(folder / "out.interrupted"));
+  expect_identical_results(folder / "out", folder / "reference");
+}
+
+}  // namespace
