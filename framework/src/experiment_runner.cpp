@@ -680,8 +680,7 @@ std::vector<JournalRecord> Campaign::records_to_keep() const {
   const fs::path file = root_ / kRunJournalName;
   if (fs::exists(fs::symlink_status(file, ec))) contents = read_journal(file);
   if (!contents.stopped.empty())
-    note("note: " + file.string() + " " + contents.stopped + " (cut short when the campaign was killed): the runs " +
-         "it does not record run again");
+    note("note: " + file.string() + " " + contents.stopped + ": the runs it does not record run again");
   // A job recorded twice (a worker that recorded its run and died before reporting it, which
   // the host then recorded as failed): the last record is the campaign's outcome.
   std::vector<std::size_t> last(static_cast<std::size_t>(jobs_), contents.records.size());

@@ -10,6 +10,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -19,8 +21,10 @@
 #include <sstream>
 #include <thread>
 
+#include "estgraph/error.hpp"
 #include "estgraph/framework/experiment_runner.hpp"
 #include "estgraph/framework/run_journal.hpp"
+#include "estgraph/framework/yaml_difference.hpp"
 
 namespace fw = estgraph::framework;
 namespace fs = std::filesystem;
@@ -529,6 +533,106 @@ TEST(Resume, AnInterruptedCampaignIsResumedToo) {
   EXPECT_OUTPUT(r, "resumed /\\S+: 6 of 10 runs done, 4 to run\n");
   EXPECT_FALSE(fs::exists(folder / "out.interrupted"));
   expect_identical_results(folder / "out", folder / "reference");
+}
+
+// ---- the journal and the difference listing, directly -------------------------------------
+
+TEST(RunJournal, RecordsRoundTripExactly) {
+  const fs::path folder = scratch("journal");
+  fw::JournalRecord done;
+  done.job = 41;
+  done.files = {{"a b/%x\tc.csv", 12, 0xfedcba9876543210ull}, {"metrics.json", 0, 0}};
+  done.metrics = {{"csv.rmse", 0.1}, {"csv.neg_zero", -0.0}, {"csv.nan", std::nan("")},
+                  {"csv.inf", -HUGE_VAL}, {"csv.tiny", 4.9406564584124654e-324}};
+  done.warnings = {{"kf", "line one\nline\ttwo 100%\r"}, {"csv", ""}};
+  done.counters = {{"data.epochs", 30.0}};
+  fw::JournalRecord failed;
+  failed.job = 7;
+  failed.failed = true;
+  failed.node = "kf";
+  failed.plugin = "filter.x 1.0.0";
+  failed.message = "run 7, node 'kf': \"quoted\"\tand\nnewline";
+  {
+    fw::RunJournal journal(folder / fw::kRunJournalName, {done});
+    journal.append(failed);
+  }
+  const fw::JournalContents read_back = fw::read_journal(folder / fw::kRunJournalName);
+  EXPECT_EQ(read_back.stopped, "");
+  ASSERT_EQ(read_back.records.size(), 2u);
+  const fw::JournalRecord& a = read_back.records[0];
+  EXPECT_EQ(a.job, 41);
+  EXPECT_FALSE(a.failed);
+  EXPECT_EQ(a.files, done.files);
+  ASSERT_EQ(a.metrics.size(), done.metrics.size());
+  for (const auto& [name, value] : done.metrics) {  // the bits, NaN and -0 included
+    const double got = a.metrics.at(name);
+    EXPECT_EQ(std::memcmp(&got, &value, sizeof value), 0) << name;
+  }
+  EXPECT_EQ(a.warnings, done.warnings);
+  EXPECT_EQ(a.counters, done.counters);
+  const fw::JournalRecord& b = read_back.records[1];
+  EXPECT_TRUE(b.failed);
+  EXPECT_EQ(b.job, 7);
+  EXPECT_EQ(b.node, failed.node);
+  EXPECT_EQ(b.plugin, failed.plugin);
+  EXPECT_EQ(b.message, failed.message);
+  // One line per record: no field's TAB or newline leaks into the file unescaped.
+  const std::string text = read(folder / fw::kRunJournalName);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3);
+  fw::sort_journal(folder / fw::kRunJournalName);
+  EXPECT_EQ(fw::read_journal(folder / fw::kRunJournalName).records.front().job, 7);
+
+  write(folder / "other", "estgraph-results 1\n");
+  EXPECT_THROW(
+      {
+        try {
+          fw::read_journal(folder / "other");
+        } catch (const std::exception& e) {
+          EXPECT_EQ(std::string(e.what()), (folder / "other").string() +
+                                               " is not an estgraph run journal (its first line is not "
+                                               "'estgraph-journal 1')");
+          throw;
+        }
+      },
+      estgraph::Error);
+}
+
+TEST(RunJournal, RunFilesProblemNamesTheFirstDifference) {
+  const fs::path folder = scratch("run_files");
+  write(folder / "a.csv", "1,2,3\n");
+  write(folder / "b.csv", "x\n");
+  const std::vector<fw::JournalFile> files = fw::list_run_files(folder);
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(files[0].name, "a.csv");
+  EXPECT_EQ(files[0].size, 6u);
+  // FNV-1a 64 of "x\n", computed by hand: offset basis, then xor and multiply per byte.
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : std::string("x\n")) h = (h ^ c) * 1099511628211ull;
+  EXPECT_EQ(files[1].hash, h);
+  EXPECT_EQ(fw::run_files_problem(folder, files), "");
+  write(folder / "b.csv", "y\n");
+  EXPECT_EQ(fw::run_files_problem(folder, files), "b.csv changed since it was written (its hash differs from the journal's)");
+  write(folder / "b.csv", "x\n");
+  write(folder / "c.csv", "");
+  EXPECT_EQ(fw::run_files_problem(folder, files), "c.csv is not in the journal");
+  fs::remove(folder / "c.csv");
+  fs::remove(folder / "a.csv");
+  EXPECT_EQ(fw::run_files_problem(folder, files), "a.csv is missing");
+}
+
+TEST(YamlDifference, ListsChangedAddedAndRemovedKeysOnly) {
+  const std::string before = "a: 1\nb: {c: x, d: [1, 2]}\nlist: [{n: 1}, {n: 2}]\ngone: 3\n";
+  const std::string after = "# a comment\na: 1\nb: {c: y, d: [1, 2, 3]}\nlist: [{n: 1}, {n: 5}]\nnew: 4\n";
+  EXPECT_EQ(fw::yaml_differences(before, "before.yaml", after, "after.yaml"),
+            (std::vector<std::string>{"-b.c: x", "+b.c: y", "-b.d: [1, 2]", "+b.d: [1, 2, 3]", "-gone: 3",
+                                      "-list[1].n: 2", "+list[1].n: 5", "+new: 4"}));
+  EXPECT_TRUE(fw::yaml_differences(before, "b", "# only a comment\n" + before, "a").empty());
+  // 18446744073709551615 does not fit a signed 64-bit integer: compared as written.
+  EXPECT_EQ(fw::yaml_differences("s: 18446744073709551615\n", "b", "s: 18446744073709551614\n", "a"),
+            (std::vector<std::string>{"-s: 18446744073709551615", "+s: 18446744073709551614"}));
+  EXPECT_EQ(fw::yaml_differences("a: 1\nb: 2\nc: 3\n", "b", "a: 2\nb: 3\nc: 4\n", "a", 2).back(),
+            "... and 1 more changed keys");
+  EXPECT_THROW(fw::yaml_differences("a: [", "broken.yaml", "a: 1", "a"), estgraph::ConfigError);
 }
 
 }  // namespace
