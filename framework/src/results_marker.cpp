@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "estgraph/error.hpp"
+#include "estgraph/framework/percent_escape.hpp"
 #include "estgraph/version.hpp"
 
 namespace estgraph::framework {
@@ -18,34 +19,9 @@ namespace {
 
 constexpr const char* kMarkerHeader = "estgraph-results";
 
-std::string encode(const std::string& path) {
-  std::string out;
-  for (char c : path) {
-    if (c == '%') out += "%25";
-    else if (c == '\n') out += "%0A";
-    else if (c == '\r') out += "%0D";
-    else out += c;
-  }
-  return out;
-}
-
-std::optional<std::string> decode(const std::string& text) {
-  std::string out;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] != '%') {
-      out += text[i];
-      continue;
-    }
-    if (i + 2 >= text.size()) return std::nullopt;
-    const std::string hex = text.substr(i + 1, 2);
-    if (hex == "25") out += '%';
-    else if (hex == "0A") out += '\n';
-    else if (hex == "0D") out += '\r';
-    else return std::nullopt;
-    i += 2;
-  }
-  return out;
-}
+constexpr std::string_view kEscaped = "\n\r";  // a name is one line
+std::string encode(const std::string& path) { return percent_encode(path, kEscaped); }
+std::optional<std::string> decode(const std::string& text) { return percent_decode(text, kEscaped); }
 
 std::string relative_name(const fs::path& entry, const fs::path& folder) {
   return entry.lexically_relative(folder).generic_string();

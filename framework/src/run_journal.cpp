@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "estgraph/error.hpp"
+#include "estgraph/framework/percent_escape.hpp"
 #include "estgraph/framework/results_folder.hpp"
 
 namespace estgraph::framework {
@@ -55,36 +56,10 @@ double double_of(std::uint64_t bits) {
   return x;
 }
 
-std::string encode(const std::string& field) {
-  std::string out;
-  for (char c : field) {
-    if (c == '%') out += "%25";
-    else if (c == '\t') out += "%09";
-    else if (c == '\n') out += "%0A";
-    else if (c == '\r') out += "%0D";
-    else out += c;
-  }
-  return out;
-}
-
-std::optional<std::string> decode(const std::string& field) {
-  std::string out;
-  for (std::size_t i = 0; i < field.size(); ++i) {
-    if (field[i] != '%') {
-      out += field[i];
-      continue;
-    }
-    if (i + 2 >= field.size()) return std::nullopt;
-    const std::string code = field.substr(i + 1, 2);
-    if (code == "25") out += '%';
-    else if (code == "09") out += '\t';
-    else if (code == "0A") out += '\n';
-    else if (code == "0D") out += '\r';
-    else return std::nullopt;
-    i += 2;
-  }
-  return out;
-}
+// The journal's field separator and line ends cannot appear in a field.
+constexpr std::string_view kEscaped = "\t\n\r";
+std::string encode(const std::string& field) { return percent_encode(field, kEscaped); }
+std::optional<std::string> decode(const std::string& field) { return percent_decode(field, kEscaped); }
 
 class LineWriter {
  public:

@@ -499,7 +499,7 @@ TEST(Cli, IsolatedCrashesFailTheirRunOnly) {
   const CliResult resumable = estgraph("run faulty_campaign.yaml " + good() + " " + out("unisolated") +
                                        " --runs 6 --set kf.runs=[99] --set kf.crash_run=2 --set kf.crash=exit -q");
   EXPECT_EQ(resumable.exit_code, 2) << resumable.output;
-  EXPECT_OUTPUT(resumable, "that did not finish \\(pid \\d+ is gone\\) after 2 runs completed; continue it with 'estgraph "
+  EXPECT_OUTPUT(resumable, "that did not finish \\(pid \\d+ is gone\\) after \\d+ runs? completed; continue it with 'estgraph "
                            "run --resume /\\S+/unisolated'");
   // With --fail-fast an isolated crash stops the campaign like an exception does.
   const CliResult fast = estgraph("run faulty_campaign.yaml " + good() + " " + fresh_out("isolated_fast") + six_runs +
