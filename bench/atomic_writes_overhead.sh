@@ -20,30 +20,36 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 median() { sort -g | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
-campaign() {  # campaign BUILD: prints the wall time of one campaign, s
-  local start end
+campaign() {  # campaign BUILD: prints the wall time and the CPU time (user + sys) of one campaign, s
+  local start end cpu
   rm -rf "$work/out"
   start=$(date +%s.%N)
-  (cd "$graphs" && "$1/bin/estgraph" run toy_chain.yaml --plugin-path "$1/test-plugins/good" \
-    --runs "$runs" --threads 1 --set "data.epochs=$epochs" --out "$work/out" -q)
+  cpu=$( (cd "$graphs" && /usr/bin/time -f '%U %S' "$1/bin/estgraph" run toy_chain.yaml \
+    --plugin-path "$1/test-plugins/good" --runs "$runs" --threads 1 --set "data.epochs=$epochs" \
+    --out "$work/out" -q) 2>&1 | tail -1 | awk '{print $1 + $2}')
   end=$(date +%s.%N)
-  echo "$end - $start" | bc -l
+  echo "$(echo "$end - $start" | bc -l) $cpu"
 }
 
 campaign "$build" >/dev/null  # warm the page cache and the dynamic loader
 campaign "$baseline" >/dev/null
 files=$(find "$work/out/runs/run-0000" -type f | wc -l)
-bytes=$(du -sb "$work/out/runs/run-0000" | cut -f1)
-now=() before=()
+bytes=$(find "$work/out/runs/run-0000" -type f -printf '%s\n' | awk '{s += $1} END {print s}')
+now=() before=() now_cpu=() before_cpu=()
 for ((i = 0; i < repeat; ++i)); do  # interleaved, so that a change of load hits both alike
-  before+=("$(campaign "$baseline")")
-  now+=("$(campaign "$build")")
+  read -r wall cpu <<<"$(campaign "$baseline")"
+  before+=("$wall") before_cpu+=("$cpu")
+  read -r wall cpu <<<"$(campaign "$build")"
+  now+=("$wall") now_cpu+=("$cpu")
 done
 p=$(printf '%s\n' "${before[@]}" | median)
 q=$(printf '%s\n' "${now[@]}" | median)
+pc=$(printf '%s\n' "${before_cpu[@]}" | median)
+qc=$(printf '%s\n' "${now_cpu[@]}" | median)
 printf 'runs %d, %d epochs, repeat %d, 1 thread; per run %d files, %d bytes (baseline run folder)\n' \
   "$runs" "$epochs" "$repeat" "$files" "$bytes"
-printf 'baseline (%s): median %.3f s (%s)\n' "$(cd "$baseline/.." && git log --oneline -1 | cut -c1-7)" "$p" "${before[*]}"
-printf 'journal:  median %.3f s (%s)\n' "$q" "${now[*]}"
-printf 'overhead per run: %.3f ms\n' "$(echo "($q - $p) * 1000 / $runs" | bc -l)"
+printf 'baseline (%s): wall median %.3f s, CPU median %.2f s\n' "$(git -C "$baseline/.." log --oneline -1 | cut -c1-7)" "$p" "$pc"
+printf 'journal:            wall median %.3f s, CPU median %.2f s\n' "$q" "$qc"
+printf 'overhead per run: wall %.3f ms, CPU %.3f ms (CPU time has a 10 ms resolution)\n' \
+  "$(echo "($q - $p) * 1000 / $runs" | bc -l)" "$(echo "($qc - $pc) * 1000 / $runs" | bc -l)"
 printf 'load: %s\n' "$(uptime)"
