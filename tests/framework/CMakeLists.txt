@@ -48,6 +48,7 @@ endfunction()
 estgraph_framework_test(test_framework_units units_test.cpp)
 estgraph_framework_test(test_framework_plugins plugin_loading_test.cpp)
 estgraph_framework_test(test_framework_runner runner_test.cpp)
+estgraph_framework_test(test_framework_isolated_run isolated_run_test.cpp)
 estgraph_framework_test(test_framework_cli cli_test.cpp)
 estgraph_framework_test(test_framework_results_folder results_folder_safety_test.cpp)
 # kill -9 and --resume of campaigns on the real executable (docs/campaigns.md).
@@ -70,7 +71,21 @@ foreach(plugin model_linear_gaussian source_model_simulation filter_kalman smoot
   endif()
 endforeach()
 
+# No empty RUNPATH entry (the current directory) in the build tree's programs and libraries.
+add_test(NAME framework.runpath_has_no_current_directory
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/runpath_check.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/lib
+          ${ESTGRAPH_BUILD_PLUGIN_DIR})
+set_tests_properties(framework.runpath_has_no_current_directory PROPERTIES LABELS framework)
+
 # ---- a plugin built out of tree against the installed SDK --------------------------------
 add_test(NAME framework.out_of_tree_sdk
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_sdk.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND})
 set_tests_properties(framework.out_of_tree_sdk PROPERTIES LABELS framework TIMEOUT 300)
+
+# Peak memory of a whole `estgraph run` per epoch (issue 12), on the shipped plugins.
+estgraph_framework_test(test_end_to_end_memory end_to_end_memory_test.cpp)
+foreach(plugin source_csv_measurements model_range_bearing filter_ukf smoother_urts sink_summary_metrics)
+  add_dependencies(test_end_to_end_memory ${plugin})
+endforeach()
+# The SDK's contiguous per-epoch result storage.
+estgraph_framework_test(test_epoch_array epoch_array_test.cpp)

@@ -465,12 +465,6 @@ TEST(Cli, FailedRunsAreListedLastAndExitThree) {
 }
 
 TEST(Cli, IsolatedCrashesFailTheirRunOnly) {
-#ifdef ESTGRAPH_SANITIZED_BUILD
-  // Under the clang sanitizers this 2-thread --isolate campaign once hung in a forked worker
-  // (fork() beside a second thread; a lock held at fork time); the 1-thread campaign tests in
-  // runner_test.cpp run there. Open in issue 13.
-  GTEST_SKIP() << "forking beside a second thread under the sanitizers: see issue 13";
-#endif
   // Runs 17 and 123 throw, run 60 raises SIGSEGV (faulty_campaign.yaml).
   const CliResult r = estgraph("run faulty_campaign.yaml " + good() + " " + fresh_out("faulty") + " --isolate --threads 2 -q");
   EXPECT_EQ(r.exit_code, 3) << r.output;
@@ -522,10 +516,15 @@ TEST(Cli, MaxMemoryNeedsIsolateAndAPositiveSize) {
   // A limit too small for the run fails the run, named, not the host; a large one changes nothing.
   // Not under AddressSanitizer: its shadow memory alone is terabytes of address space, so any
   // RLIMIT_AS fails every allocation, and its allocator aborts instead of throwing bad_alloc.
-  const std::string big = " --runs 2 --isolate --set data.epochs=200000 -q";
+  // The run must need more than the worker can still get under RLIMIT_AS: the free room of the
+  // heap it inherited grows without new address space (T = 300 000: the filter's result
+  // storage, contiguous per quantity, is what no longer fits).
+  const std::string big = " --runs 2 --isolate --set data.epochs=300000 -q";
   const CliResult tight = estgraph("run toy_chain.yaml " + good() + " " + out("max_memory") + big + " --max-memory 1");
   EXPECT_EQ(tight.exit_code, 1) << tight.output;  // every run failed
-  EXPECT_OUTPUT(tight, "^error: run 0, node 'kf' \\(filter\\.toy_kalman 0\\.3\\.1\\): std::bad_alloc \\(the worker's "
+  // Which node's allocation meets the limit first depends on the heap the worker inherited.
+  EXPECT_OUTPUT(tight, "^error: run 0, node '(data|kf)' \\((source\\.toy_random 1\\.2\\.0|filter\\.toy_kalman 0\\.3\\.1)\\): "
+                       "std::bad_alloc \\(the worker's "
                        "address space is limited to 1 MiB by --max-memory\\) \\(all 2 runs failed\\) \\(");
   const CliResult roomy = estgraph("run toy_chain.yaml " + good() + " " + out("max_memory") + big + " --max-memory 65536");
   EXPECT_EQ(roomy.exit_code, 0) << roomy.output;
