@@ -3,8 +3,8 @@
 //   estgraph describe <plugin>
 //   estgraph validate <graph.yaml> [--set node.param=value]...
 //   estgraph run <graph.yaml> [--out DIR] [--runs N] [--threads N] [--seed S] [--set ...]... [--quiet]
-//                [--fail-fast] [--isolate [--max-memory MIB]] [--fresh]
-//   estgraph run --resume DIR [--threads N] [--isolate ...] [--retry-failed] [--quiet]
+//                [--fail-fast] [--isolate [--max-memory MIB]] [--profile] [--fresh]
+//   estgraph run --resume DIR [--threads N] [--isolate ...] [--retry-failed] [--profile] [--quiet]
 // A run writes its results folder beside DIR and replaces DIR only when it completes, and only
 // if DIR is absent, empty or estgraph's own (staged_results_folder.hpp); there is no --force,
 // since estgraph never deletes what it did not write.
@@ -191,6 +191,7 @@ struct RunArguments {
   bool quiet = false;
   bool fail_fast = false;
   bool isolate = false;
+  bool profile = false;
   std::optional<long long> max_memory_mib;
   std::string resume;
   bool retry_failed = false;
@@ -263,6 +264,7 @@ int command_run(const std::vector<std::string>& plugin_paths, const RunArguments
   options.quiet = a.quiet;
   options.fail_fast = a.fail_fast;
   options.isolate = a.isolate;
+  options.profile = a.profile;
   options.max_memory_mib = a.max_memory_mib;
   options.cancel = &g_cancel;
   std::signal(SIGINT, on_interrupt);
@@ -281,6 +283,7 @@ int command_run(const std::vector<std::string>& plugin_paths, const RunArguments
                 << (result.runs_completed == 1 ? "" : "s")
                 << (result.runs_resumed > 0 ? " (" + std::to_string(result.runs_resumed) + " resumed)" : std::string())
                 << " in " << wall_time(result.wall_time_seconds) << "\n";
+    if (!a.quiet && a.profile) std::cout << fw::profile_table(result.profile, result.runs_completed);
     if (!result.failures.empty()) {
       // Last line, also with --quiet: the campaign's result is incomplete.
       std::cout.flush();
@@ -362,6 +365,9 @@ int main(int argc, char** argv) {
   run->add_flag("--fresh", run_arguments.fresh,
                 "Start over even if a killed campaign of the results folder left completed runs (deletes them)")
       ->excludes(resume_option);
+  run->add_flag("--profile", run_arguments.profile,
+                "Time every node call and the phases plugins mark: profile.csv in the results folder, a table at "
+                "the end (not with --quiet); docs/profiling.md");
   long long max_memory = 0;
   CLI::Option* max_memory_option =
       run->add_option("--max-memory", max_memory, "With --isolate: address-space limit per worker, MiB (RLIMIT_AS)")
