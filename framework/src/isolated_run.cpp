@@ -3,6 +3,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -114,6 +115,7 @@ IsolatedWorker::IsolatedWorker(std::vector<int> jobs, const IsolatedRunBody& bod
   if (::pipe2(fds, O_CLOEXEC) != 0)
     throw Error(std::string("--isolate: cannot create a pipe to a worker: ") + std::strerror(errno));
   std::fflush(nullptr);  // else the worker's exit() would write the host's buffered output again
+  const pid_t host = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int error = errno;
@@ -122,6 +124,9 @@ IsolatedWorker::IsolatedWorker(std::vector<int> jobs, const IsolatedRunBody& bod
     throw Error(std::string("--isolate: cannot start a worker process (fork): ") + std::strerror(error));
   }
   if (pid == 0) {
+    // A worker must not outlive a killed host: it would go on writing into a results folder
+    // that a resumed campaign (--resume) has taken over.
+    if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != host) _exit(125);
     ::close(fds[0]);
     worker_main(fds[1], jobs_, body, memory_limit_bytes, cancel);
   }

@@ -53,6 +53,8 @@ estgraph_framework_test(test_framework_isolated_run isolated_run_test.cpp)
 estgraph_framework_test(test_framework_cli cli_test.cpp)
 estgraph_framework_test(test_framework_profile profile_test.cpp)
 estgraph_framework_test(test_framework_results_folder results_folder_safety_test.cpp)
+# kill -9 and --resume of campaigns on the real executable (docs/campaigns.md).
+estgraph_framework_test(test_framework_resume resume_test.cpp)
 estgraph_framework_test(test_framework_input_limits input_limits_test.cpp)
 # MPI campaigns: the mpirun tests skip in a build without MPI (ESTGRAPH_MPI).
 estgraph_framework_test(test_framework_mpi mpi_test.cpp)
