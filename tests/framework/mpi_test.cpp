@@ -322,15 +322,15 @@ long rank_pid(int rank, const std::string& tag) {
   return 0;
 }
 
-TEST(Mpi, AKilledRankEndsTheCampaignWithAClearErrorAndLeavesTheResultsFolderAlone) {
+TEST(Mpi, AKilledRankEndsTheCampaignWithAClearErrorAndLeavesAResumableFolder) {
   SKIP_WITHOUT_MPI();
   const fs::path out = fresh("killed");
+  for (const auto& e : fs::directory_iterator(kWork))  // an earlier run's
+    if (e.path().filename().string().rfind(".killed.estgraph-tmp-", 0) == 0) fs::remove_all(e.path());
   // A previous campaign's results, which must survive.
   const CliResult first = shell(command(0, "toy_chain.yaml --runs 2 -q --out " + quote(out.string())));
   ASSERT_EQ(first.exit_code, 0) << first.output;
   const auto before = tree(out);
-  for (const auto& e : fs::directory_iterator(kWork))
-    if (e.path().filename().string().rfind(".killed.estgraph-tmp-", 0) == 0) fs::remove_all(e.path());
   // Long enough to be caught mid-way: 400 learner runs of 2000 epochs (about 10 s on one core).
   const std::string log = (kWork / "killed.log").string();
   const std::string tag = "ESTGRAPH_KILLED_RANK_TEST=" + std::to_string(::getpid());
@@ -374,7 +374,22 @@ TEST(Mpi, AKilledRankEndsTheCampaignWithAClearErrorAndLeavesTheResultsFolderAlon
   ASSERT_TRUE(fs::exists(staging)) << "the partial results stay in the staging folder";
   EXPECT_NE(read(staging / ".estgraph-results").find("state running"), std::string::npos);
   EXPECT_TRUE(fs::exists(staging / "runs" / "run-0000" / "metrics.json"));
-  fs::remove_all(staging);
+
+  // The folder is resumable in one process (rank 0 journaled every rank's completed runs), to
+  // the results of an uninterrupted campaign, once rank 0 (the pid in its name) is gone: mpirun
+  // may return before its last process has ended.
+  const std::string staging_name = staging.filename().string();
+  const pid_t rank0 = static_cast<pid_t>(std::stol(staging_name.substr(staging_name.rfind('-') + 1)));
+  for (int i = 0; i < 200 && ::kill(rank0, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const CliResult resumed = shell(command(0, "--resume " + quote(out.string()) + " --threads 2"));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_OUTPUT(resumed, "\nwrote \\S+: 400 runs \\([0-9]+ resumed\\) in ");
+  const fs::path reference = fresh("killed_reference");
+  const CliResult whole = shell(command(0, "toy_learner.yaml --runs 400 --set data.epochs=2000 --threads 2 -q --out " +
+                                               quote(reference.string())));
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  EXPECT_EQ(tree(out), tree(reference));
+  EXPECT_FALSE(fs::exists(staging));
 }
 
 }  // namespace
