@@ -206,12 +206,14 @@ struct RunArguments {
 /// own fatal error, prefixed with its rank. A configuration error is every rank's (the same
 /// options, the same graph), and a rank that resolved the graph differently is named by rank 0:
 /// rank 0 reports those, and this rank ends with 0 so that the launcher passes rank 0's status on.
-int run_as_other_rank(const fw::ValidatedGraph& graph, const RunArguments& a, fw::CampaignDistribution& mpi) {
+/// `base`: the results folder, runs and seed (given, or a resumed campaign's).
+int run_as_other_rank(const fw::ValidatedGraph& graph, const RunArguments& a, const fw::RunOptions& base,
+                      fw::CampaignDistribution& mpi) {
   fw::RunOptions options;
-  options.output_directory = a.out;
-  options.runs = a.runs;
+  options.output_directory = base.output_directory;
+  options.runs = base.runs;
   options.threads = a.threads;
-  options.seed = a.seed;
+  options.seed = base.seed;
   options.quiet = true;
   options.fail_fast = a.fail_fast;
   options.isolate = a.isolate;
@@ -247,16 +249,64 @@ int agree_on_graph(fw::CampaignDistribution& mpi, const std::string& error, int 
   return kExitConfigError;
 }
 
-/// --resume: the campaign to continue, and the options it was started with (those given on
-/// the command line replace them, and the runner refuses if they differ). Returns an exit
-/// code, or -1 to go on with `graph` and `options`.
-int prepare_resume(const std::vector<std::string>& plugin_paths, const RunArguments& a, fw::ValidatedGraph& graph,
-                   fw::RunOptions& options) {
+/// What --resume continues, as every rank of an MPI job needs it: the stored graph and how it
+/// was run. `folder` (the campaign's own folder) is rank 0's alone.
+struct ResumeSpec {
+  std::string graph_text;
+  fs::path graph_file;
+  std::vector<std::string> overrides;
+  std::vector<fs::path> search;
+  fs::path target;
+  fs::path folder;
+  std::optional<int> runs;
+  std::optional<std::uint64_t> seed;
+};
+
+void put_field(std::string& out, const std::string& field) { out += std::to_string(field.size()) + "\n" + field; }
+
+std::string get_field(const std::string& in, std::size_t& at) {
+  const std::size_t newline = in.find('\n', at);
+  const std::size_t size = std::stoul(in.substr(at, newline - at));
+  at = newline + 1 + size;
+  return in.substr(newline + 1, size);
+}
+
+std::string encode_resume_spec(const ResumeSpec& spec) {
+  std::string out;
+  put_field(out, spec.graph_text);
+  put_field(out, spec.graph_file.string());
+  put_field(out, spec.target.string());
+  put_field(out, std::to_string(*spec.runs));
+  put_field(out, std::to_string(*spec.seed));
+  put_field(out, std::to_string(spec.overrides.size()));
+  for (const std::string& o : spec.overrides) put_field(out, o);
+  put_field(out, std::to_string(spec.search.size()));
+  for (const fs::path& p : spec.search) put_field(out, p.string());
+  return out;
+}
+
+ResumeSpec decode_resume_spec(const std::string& in) {
+  ResumeSpec spec;
+  std::size_t at = 0;
+  spec.graph_text = get_field(in, at);
+  spec.graph_file = get_field(in, at);
+  spec.target = get_field(in, at);
+  spec.runs = std::stoi(get_field(in, at));
+  spec.seed = std::stoull(get_field(in, at));
+  for (std::size_t n = std::stoul(get_field(in, at)); n > 0; --n) spec.overrides.push_back(get_field(in, at));
+  for (std::size_t n = std::stoul(get_field(in, at)); n > 0; --n) spec.search.emplace_back(get_field(in, at));
+  return spec;
+}
+
+/// --resume: the campaign to continue and the options it was started with (those given on
+/// the command line replace them, and the runner refuses if they differ); nullopt when DIR
+/// holds a completed campaign (said on stdout).
+std::optional<ResumeSpec> find_resume(const std::vector<std::string>& plugin_paths, const RunArguments& a) {
   const fw::ResumeLookup lookup = fw::find_resumable_campaign(a.resume);
   if (lookup.complete) {
     if (!a.quiet)
       std::cout << a.resume << " holds a completed campaign: nothing to resume (run the graph again to start anew)\n";
-    return 0;
+    return std::nullopt;
   }
   const fw::ResumableCampaign& c = lookup.campaign;
   if (!a.graph.empty()) {
@@ -275,16 +325,29 @@ int prepare_resume(const std::vector<std::string>& plugin_paths, const RunArgume
                                 (c.folder / "graph.yaml").string() + "; +++ now):" + listing +
                                 "\nrestore the graph to resume, or run the changed graph as a new campaign");
   }
-  std::vector<fs::path> search = c.plugin_folders;  // where the campaign found its plugins, first
-  for (const fs::path& p : as_paths(plugin_paths)) search.push_back(p);
+  ResumeSpec spec;
+  spec.graph_text = c.graph_text;
+  spec.graph_file = c.graph_file;
+  spec.overrides = a.sets.empty() ? c.overrides : a.sets;
+  spec.search = c.plugin_folders;  // where the campaign found its plugins, first
+  for (const fs::path& p : as_paths(plugin_paths)) spec.search.push_back(p);
+  spec.target = c.target;
+  spec.folder = c.folder;
+  spec.runs = a.runs ? a.runs : std::optional<int>(c.runs);
+  spec.seed = a.seed ? a.seed : std::optional<std::uint64_t>(c.seed);
+  return spec;
+}
+
+/// The stored graph of `spec`, and the options that continue its campaign.
+void load_resume(const ResumeSpec& spec, bool print_warnings, fw::ValidatedGraph& graph, fw::RunOptions& options) {
   std::vector<std::string> warnings;
-  graph = fw::load_graph_text(c.graph_text, c.graph_file, a.sets.empty() ? c.overrides : a.sets, search, &warnings);
-  for (const std::string& w : warnings) std::cerr << w << "\n";
-  options.output_directory = c.target;
-  options.resume_folder = c.folder;
-  options.runs = a.runs ? a.runs : std::optional<int>(c.runs);
-  options.seed = a.seed ? a.seed : std::optional<std::uint64_t>(c.seed);
-  return -1;
+  graph = fw::load_graph_text(spec.graph_text, spec.graph_file, spec.overrides, spec.search, &warnings);
+  if (print_warnings)
+    for (const std::string& w : warnings) std::cerr << w << "\n";
+  options.output_directory = spec.target;
+  options.resume_folder = spec.folder;
+  options.runs = spec.runs;
+  options.seed = spec.seed;
 }
 
 int command_run(const std::vector<std::string>& plugin_paths, const RunArguments& a) {
@@ -298,9 +361,8 @@ int command_run(const std::vector<std::string>& plugin_paths, const RunArguments
     }
     // Refused before MPI starts, by rank 0 alone; the others end with 0 (mpirun passes rank 0's
     // status on).
-    if (a.isolate || !a.resume.empty()) {
-      if (launch.rank <= 0)
-        std::cerr << "error: " << (a.isolate ? fw::mpi_isolate_message() : fw::mpi_resume_message()) << "\n";
+    if (a.isolate) {
+      if (launch.rank <= 0) std::cerr << "error: " << fw::mpi_isolate_message() << "\n";
       return launch.rank <= 0 ? kExitConfigError : 0;
     }
     try {
@@ -319,16 +381,38 @@ int command_run(const std::vector<std::string>& plugin_paths, const RunArguments
   options.seed = a.seed;
   std::string error;
   const int error_code = kExitConfigError;
+  // --resume: rank 0 finds the campaign and tells the other ranks what to load (they must not
+  // look for it themselves: rank 0 takes the folder over).
+  std::optional<ResumeSpec> resume;
+  if (!a.resume.empty() && rank == 0) {
+    try {
+      resume = find_resume(plugin_paths, a);
+    } catch (const estgraph::ConfigError& e) {
+      if (mpi) mpi->broadcast("");  // the other ranks stop
+      return report_graph_error(e);
+    } catch (const std::exception& e) {
+      if (mpi) mpi->broadcast("");
+      std::cerr << "error: " << e.what() << "\n";
+      return kExitConfigError;
+    }
+    if (mpi) mpi->broadcast(resume ? encode_resume_spec(*resume) : std::string());
+    if (!resume) return 0;
+  } else if (!a.resume.empty()) {
+    const std::string spec = mpi->broadcast("");
+    if (spec.empty()) return 0;  // rank 0 says why
+    resume = decode_resume_spec(spec);
+  }
   {
     std::ostringstream messages;
     try {
-      if (a.resume.empty()) {
+      if (resume) {
+        load_resume(*resume, rank == 0, graph, options);
+        if (rank != 0) options.resume_folder.clear();  // rank 0's to take over
+      } else {
         std::vector<std::string> warnings;
         graph = fw::load_graph(a.graph, a.sets, as_paths(plugin_paths), &warnings);
         if (rank == 0)
           for (const std::string& w : warnings) std::cerr << w << "\n";
-      } else if (const int code = prepare_resume(plugin_paths, a, graph, options); code >= 0) {
-        return code;
       }
     } catch (const estgraph::ConfigError& e) {
       if (dynamic_cast<const fw::GraphError*>(&e) != nullptr)
@@ -346,7 +430,7 @@ int command_run(const std::vector<std::string>& plugin_paths, const RunArguments
     std::cerr << error;
     return error_code;
   }
-  if (rank != 0) return run_as_other_rank(graph, a, *mpi);
+  if (rank != 0) return run_as_other_rank(graph, a, options, *mpi);
   options.threads = a.threads;
   options.retry_failed = a.retry_failed;
   options.fresh = a.fresh;

@@ -857,7 +857,6 @@ void Campaign::check_distribution_options() const {
   if (options_.on_run)
     throw ConfigError("RunOptions::on_run cannot be used with MPI: the results of most runs stay in other processes");
   if (options_.isolate) throw ConfigError(mpi_isolate_message());
-  if (resuming()) throw ConfigError(mpi_resume_message());
 }
 
 int Campaign::remote_batch() const {

@@ -55,9 +55,4 @@ std::string mpi_isolate_message() {
          "job without --isolate, or crash-isolated campaigns in one process per host (docs/campaigns.md)";
 }
 
-std::string mpi_resume_message() {
-  return "--resume cannot be used in an MPI job yet: resume the campaign in one process (estgraph run --resume DIR "
-         "--threads N); its results folder holds the runs every rank completed (docs/campaigns.md)";
-}
-
 }  // namespace estgraph::framework

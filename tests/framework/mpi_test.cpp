@@ -284,6 +284,15 @@ TEST(Mpi, AResultsFolderThatIsNotEstgraphsIsRefusedOnceAndTheOtherRanksStop) {
   EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
 }
 
+TEST(Mpi, AResumeErrorIsPrintedOnceByRankZeroAndTheOtherRanksStop) {
+  SKIP_WITHOUT_MPI();
+  const fs::path missing = fresh("never_ran");
+  const CliResult r = shell(command(2, "--resume " + quote(missing.string())));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(count(r.output, "error: "), 1) << r.output;
+  EXPECT_NE(r.output.find("error: --resume " + missing.string() + ": no such folder"), std::string::npos) << r.output;
+}
+
 TEST(Mpi, AGraphErrorIsPrintedOnceByRankZero) {
   SKIP_WITHOUT_MPI();
   const CliResult r = shell(command(2, "unknown_plugin.yaml --out " + quote(fresh("unknown").string())));
@@ -375,15 +384,15 @@ TEST(Mpi, AKilledRankEndsTheCampaignWithAClearErrorAndLeavesAResumableFolder) {
   EXPECT_NE(read(staging / ".estgraph-results").find("state running"), std::string::npos);
   EXPECT_TRUE(fs::exists(staging / "runs" / "run-0000" / "metrics.json"));
 
-  // The folder is resumable in one process (rank 0 journaled every rank's completed runs), to
-  // the results of an uninterrupted campaign, once rank 0 (the pid in its name) is gone: mpirun
-  // may return before its last process has ended.
+  // The folder is resumable, here by a new MPI job (rank 0 journaled every rank's completed
+  // runs; one process resumes it as well), to the results of an uninterrupted campaign, once
+  // rank 0 (the pid in its name) is gone: mpirun may return before its last process has ended.
   const std::string staging_name = staging.filename().string();
   const pid_t rank0 = static_cast<pid_t>(std::stol(staging_name.substr(staging_name.rfind('-') + 1)));
   for (int i = 0; i < 200 && ::kill(rank0, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  const CliResult resumed = shell(command(0, "--resume " + quote(out.string()) + " --threads 2"));
+  const CliResult resumed = shell(command(2, "--resume " + quote(out.string()) + " --threads 1"));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-  EXPECT_OUTPUT(resumed, "\nwrote \\S+: 400 runs \\([0-9]+ resumed\\) in ");
+  EXPECT_OUTPUT(resumed, "\nwrote \\S+: 400 runs \\([0-9]+ resumed\\) in [0-9.]+ s on 2 MPI ranks");
   const fs::path reference = fresh("killed_reference");
   const CliResult whole = shell(command(0, "toy_learner.yaml --runs 400 --set data.epochs=2000 --threads 2 -q --out " +
                                                quote(reference.string())));

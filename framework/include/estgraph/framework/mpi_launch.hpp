@@ -29,10 +29,6 @@ std::string mpi_launch_without_mpi_message(const MpiLaunch& launch);
 /// fork() can leave a worker blocked for ever on a lock one of them held (isolated_run.hpp).
 std::string mpi_isolate_message();
 
-/// Why --resume is refused in an MPI job: a killed MPI campaign is resumed in one process
-/// (estgraph run --resume DIR --threads N); its folder holds every rank's completed runs.
-std::string mpi_resume_message();
-
 /// True if this estgraph was built with MPI (ESTGRAPH_MPI, mpi_campaign.hpp).
 bool built_with_mpi();
 
