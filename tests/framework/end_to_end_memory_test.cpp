@@ -46,6 +46,11 @@ double peak_resident_bytes(const fs::path& root, int epochs) {
 }
 
 TEST(EndToEndMemory, PeakResidentSetGrowsLinearlyWithBoundedBytesPerEpoch) {
+#ifdef ESTGRAPH_SANITIZED_BUILD
+  // AddressSanitizer's redzones and quarantine add to every allocation (1 697 B per epoch
+  // there): the bounds are the release layout's.
+  GTEST_SKIP() << "peak memory per epoch is a release-build figure";
+#endif
   // A child's ru_maxrss is at least this process's peak (child_process.hpp): this test process
   // stays far below the runs' peaks.
   const fs::path root = fs::path(ESTGRAPH_TEST_WORK_DIR) / "end_to_end_memory";
