@@ -41,9 +41,11 @@ tm=$(printf '%s\n' "${mpi[@]}" | median)
 c1=$(printf '%s\n' "${cpu_one[@]}" | median)
 c2=$(printf '%s\n' "${cpu_two[@]}" | median)
 cm=$(printf '%s\n' "${cpu_mpi[@]}" | median)
-mask() { sed -E 's/"wall_time_seconds": [0-9.e+-]+/"wall_time_seconds": T/; s/^f [0-9]+ ((.*\/)?summary\.json)$/f N \1/' "$1"; }
+# timing.json holds the wall time and thread count (docs/campaigns.md); the marker records its size.
+mask() { sed -E 's/"wall_time_seconds": [0-9.e+-]+/"wall_time_seconds": T/; s/^f [0-9]+ ((.*\/)?(summary|timing)\.json)$/f N \1/' "$1"; }
 same=yes
 while IFS= read -r file; do
+  [ "$(basename "$file")" = timing.json ] && continue
   cmp -s <(mask "$work/one/$file") <(mask "$work/mpi/$file") || { same="no: $file differs"; break; }
 done < <(cd "$work/one" && find . -type f | sort)
 [ "$(cd "$work/one" && find . | sort)" = "$(cd "$work/mpi" && find . | sort)" ] || same="no: other files"
