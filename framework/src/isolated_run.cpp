@@ -187,14 +187,6 @@ std::vector<IsolatedRunOutcome> IsolatedWorker::finish() {
   return outcomes;
 }
 
-std::vector<IsolatedRunOutcome> run_isolated(const std::vector<int>& jobs, const IsolatedRunBody& body,
-                                             std::size_t memory_limit_bytes, const std::atomic<bool>* cancel) {
-  IsolatedWorker worker(jobs, body, memory_limit_bytes, cancel);
-  while (worker.read_some()) {
-  }
-  return worker.finish();
-}
-
 void run_isolated_pool(const std::vector<int>& jobs, int batch, int parallel, const IsolatedRunBody& body,
                        std::size_t memory_limit_bytes, const std::atomic<bool>* cancel,
                        const IsolatedPoolCallbacks& callbacks) {

@@ -48,6 +48,7 @@ void TemplateRangesModel::bind(estgraph::DataSetPtr data) {
   A_.clear();
   Q_.clear();
   R_by_size_.clear();
+  R_.clear();
   anchors_from_side_data_ = data->epoch_count() > 0 && data->epoch(1).auxiliary.cols() == 2;
   double previous_time = data->initial_time;
   for (int t = 1; t <= data->epoch_count(); ++t) {
@@ -78,8 +79,10 @@ void TemplateRangesModel::bind(estgraph::DataSetPtr data) {
     A_.push_back(std::move(A));
     Q_.push_back(std::move(Q));
     const int m = static_cast<int>(epoch.y.size());
-    if (!R_by_size_.count(m))
-      R_by_size_.emplace(m, Eigen::MatrixXd(Eigen::MatrixXd::Identity(m, m) * (range_sigma_ * range_sigma_)));
+    auto R = R_by_size_.find(m);  // std::map entries stay where they are: R_ may point at them
+    if (R == R_by_size_.end())
+      R = R_by_size_.emplace(m, Eigen::MatrixXd(Eigen::MatrixXd::Identity(m, m) * (range_sigma_ * range_sigma_))).first;
+    R_.push_back(&R->second);
   }
   attach(std::move(data));
 }
@@ -117,7 +120,8 @@ void TemplateRangesModel::measure(int t, const Eigen::Ref<const Eigen::MatrixXd>
 }
 
 const Eigen::MatrixXd& TemplateRangesModel::measurement_noise(int t) const {
-  return R_by_size_.at(measurement_dimension(t));
+  check_epoch(t, "measurement noise");
+  return *R_[static_cast<std::size_t>(t - 1)];
 }
 
 }  // namespace estgraph_template

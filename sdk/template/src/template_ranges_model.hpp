@@ -57,6 +57,7 @@ class TemplateRangesModel final : public estgraph::DataBoundModel, public estgra
   // Precomputed in bind() so that the per-epoch calls allocate nothing.
   std::vector<Eigen::MatrixXd> A_, Q_;        ///< per epoch 1..T at t − 1
   std::map<int, Eigen::MatrixXd> R_by_size_;  ///< σ² I for each m_t seen
+  std::vector<const Eigen::MatrixXd*> R_;     ///< per epoch 1..T at t − 1: its entry of R_by_size_
   bool anchors_from_side_data_ = false;       ///< auxiliary = [a_x, a_y] per measurement
 };
 

@@ -89,10 +89,6 @@ class IsolatedWorker {
   std::string data_;
 };
 
-/// Runs `jobs` in one forked worker and waits for it (IsolatedWorker::finish()).
-std::vector<IsolatedRunOutcome> run_isolated(const std::vector<int>& jobs, const IsolatedRunBody& body,
-                                             std::size_t memory_limit_bytes, const std::atomic<bool>* cancel);
-
 /// What run_isolated_pool does around its workers.
 struct IsolatedPoolCallbacks {
   /// False: start no more workers (the running ones end their batches).
