@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <numeric>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -1068,15 +1069,17 @@ void Campaign::execute(ExperimentResult& result) {
   const std::vector<JournalRecord> kept = resuming() ? records_to_keep() : std::vector<JournalRecord>();
   journal_ = std::make_unique<RunJournal>(root_ / kRunJournalName, kept);
   // The jobs to run: all of them, or those the journal of a resumed campaign does not keep.
+  // Only when resuming: a campaign of millions of runs must not allocate a list of them before
+  // its first run (ResultsFolderSafety.AHugeCampaignAllocatesLittleBeforeItsFirstRun).
   std::vector<int> todo_jobs;
-  {
+  if (resuming()) {
     std::vector<bool> done(static_cast<std::size_t>(jobs_), false);
     for (const JournalRecord& r : kept) done[static_cast<std::size_t>(r.job)] = true;
     for (int j = 0; j < jobs_; ++j)
       if (!done[static_cast<std::size_t>(j)]) todo_jobs.push_back(j);
   }
-  const int to_run = static_cast<int>(todo_jobs.size());
-  auto job_at = [&](int i) { return todo_jobs[static_cast<std::size_t>(i)]; };
+  const int to_run = resuming() ? static_cast<int>(todo_jobs.size()) : jobs_;
+  auto job_at = [&](int i) { return resuming() ? todo_jobs[static_cast<std::size_t>(i)] : i; };
   result.runs_resumed = static_cast<int>(kept.size());
   if (resuming()) {
     const auto failed = std::count_if(kept.begin(), kept.end(), [](const JournalRecord& r) { return r.failed; });
@@ -1285,6 +1288,11 @@ void Campaign::execute(ExperimentResult& result) {
       // worker's runs only when its batch ends, and a kill must cost no more than the runs in flight.
       journal_->append_in_forked_process(journal_record(job, metrics, reporter));
     };
+    std::vector<int> all_jobs = todo_jobs;  // --isolate's pool takes a list
+    if (!resuming()) {
+      all_jobs.resize(static_cast<std::size_t>(jobs_));
+      std::iota(all_jobs.begin(), all_jobs.end(), 0);
+    }
     IsolatedPoolCallbacks callbacks;
     callbacks.keep_starting = [&] { return !stop.load() && !cancelled(); };
     callbacks.run_ended = [&](IsolatedRunOutcome& outcome) {
@@ -1296,7 +1304,7 @@ void Campaign::execute(ExperimentResult& result) {
     callbacks.start_failed = [&](int job, std::exception_ptr error) {  // no worker process: the run fails with the reason
       return finish(job, [&](RunReporter&, Metrics&) { std::rethrow_exception(error); });
     };
-    run_isolated_pool(todo_jobs, isolated_batch(to_run), threads_, isolated_body, memory_limit, options_.cancel, callbacks);
+    run_isolated_pool(all_jobs, isolated_batch(to_run), threads_, isolated_body, memory_limit, options_.cancel, callbacks);
   } else {
     auto worker = [&] {
       std::vector<NodeOutput> outputs;  // this thread's, reused from run to run
