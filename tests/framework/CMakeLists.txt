@@ -83,6 +83,13 @@ add_test(NAME framework.runpath_has_no_current_directory
           ${ESTGRAPH_BUILD_PLUGIN_DIR})
 set_tests_properties(framework.runpath_has_no_current_directory PROPERTIES LABELS framework)
 
+# MPI is a module loaded only by MPI ranks (mpi_campaign.hpp): not linked into estgraph.
+if(ESTGRAPH_WITH_MPI)
+  add_test(NAME framework.mpi_module_loaded_only_by_mpi_ranks
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_module_check.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(framework.mpi_module_loaded_only_by_mpi_ranks PROPERTIES LABELS framework)
+endif()
+
 # ---- a plugin built out of tree against the installed SDK --------------------------------
 add_test(NAME framework.out_of_tree_sdk
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_sdk.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND})

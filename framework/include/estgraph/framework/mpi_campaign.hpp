@@ -1,8 +1,10 @@
 #pragma once
 /// \file mpi_campaign.hpp
 /// `mpirun -n K estgraph run graph.yaml` (docs/campaigns.md, "MPI and clusters"): the
-/// CampaignDistribution over MPI. Built only with ESTGRAPH_MPI (OpenMPI: libopenmpi-dev); without
-/// it start_mpi_campaign() throws and built_with_mpi() is false (mpi_campaign_unavailable.cpp).
+/// CampaignDistribution over MPI. Built only with ESTGRAPH_MPI (OpenMPI: libopenmpi-dev), as the
+/// module libestgraph_mpi.so beside libestgraph_framework.so, which start_mpi_campaign() loads:
+/// processes that are not MPI ranks never map libmpi. Without ESTGRAPH_MPI start_mpi_campaign()
+/// throws and built_with_mpi() is false.
 ///
 /// Design: rank 0 runs --threads compute threads like a single process plus one serving thread
 /// that answers the other ranks' requests (MPI_THREAD_SERIALIZED: on every rank one thread at a
@@ -25,7 +27,8 @@
 
 namespace estgraph::framework {
 
-/// MPI_Init_thread and the set-up of the ranks; MPI_Finalize when the object goes. Throws Error
+/// Loads the MPI module, then MPI_Init_thread and the set-up of the ranks; MPI_Finalize when the
+/// object goes. Throws Error if the module cannot be loaded (naming it and the loader's reason),
 /// if MPI cannot start or does not provide MPI_THREAD_SERIALIZED. Once per process.
 std::unique_ptr<CampaignDistribution> start_mpi_campaign();
 

@@ -1,4 +1,7 @@
-#include "estgraph/framework/mpi_campaign.hpp"
+// The MPI campaign (mpi_campaign.hpp), built as the module libestgraph_mpi.so that
+// start_mpi_campaign() loads only in an MPI job (mpi_campaign_loader.cpp): linking libmpi and its
+// dependencies (hwloc, libevent, PMIx) into every estgraph process cost ~2 ms of process start.
+#include "estgraph/framework/campaign_distribution.hpp"
 
 #define OMPI_SKIP_MPICXX 1
 #include <mpi.h>
@@ -22,8 +25,6 @@
 #include "estgraph/framework/run_outcome_codec.hpp"
 
 namespace estgraph::framework {
-
-bool built_with_mpi() { return true; }
 
 namespace {
 
@@ -292,6 +293,11 @@ class MpiCampaign final : public CampaignDistribution {
 
 }  // namespace
 
-std::unique_ptr<CampaignDistribution> start_mpi_campaign() { return std::make_unique<MpiCampaign>(); }
-
 }  // namespace estgraph::framework
+
+/// The module's one entry point (mpi_campaign_loader.cpp): a new MPI campaign, owned by the
+/// caller. Throws estgraph::Error as the MpiCampaign constructor does.
+extern "C" __attribute__((visibility("default"))) estgraph::framework::CampaignDistribution*
+estgraph_mpi_start_campaign() {
+  return new estgraph::framework::MpiCampaign();
+}
