@@ -1,7 +1,5 @@
 #include "estgraph/framework/experiment_runner.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -36,6 +34,7 @@
 #include "estgraph/framework/run_outcome_codec.hpp"
 #include "estgraph/framework/run_reporter.hpp"
 #include "estgraph/framework/staged_results_folder.hpp"
+#include "estgraph/framework/yaml_writer.hpp"
 
 namespace estgraph::framework {
 
@@ -540,90 +539,107 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics, std::ve
   if (profiler) reporter.keep_profile(profiler->finish(RunProfiler::now() - run_start));
 }
 
-void emit_value(YAML::Emitter& e, const Value& v) {
+void emit_value(YamlWriter& e, const Value& v) {
   switch (v.kind()) {
-    case Value::Kind::Null: e << YAML::Null; break;
-    case Value::Kind::Boolean: e << (v.as_bool() ? "true" : "false"); break;
+    case Value::Kind::Null: e.null(); break;
+    case Value::Kind::Boolean: e.plain(v.as_bool() ? "true" : "false"); break;
     case Value::Kind::Integer:
-    case Value::Kind::Real: e << v.to_string(); break;
-    case Value::Kind::String: e << YAML::DoubleQuoted << v.as_string(); break;
+    case Value::Kind::Real: e.plain(v.to_string()); break;
+    case Value::Kind::String: e.double_quoted(v.as_string()); break;
     case Value::Kind::List:
-      e << YAML::Flow << YAML::BeginSeq;
+      e.begin_flow_sequence();
       for (const Value& item : v.as_list()) emit_value(e, item);
-      e << YAML::EndSeq;
+      e.end_flow_sequence();
       break;
     case Value::Kind::Map:
-      e << YAML::Flow << YAML::BeginMap;
+      e.begin_flow_map();
       for (const auto& [key, item] : v.as_map()) {
-        e << YAML::Key << key << YAML::Value;
+        e.key(key);
         emit_value(e, item);
       }
-      e << YAML::EndMap;
+      e.end_flow_map();
       break;
   }
 }
 
 std::string Campaign::resolved_yaml() const {
   // No thread count and no times here: this file must not depend on how the campaign ran.
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  e << YAML::Key << "estgraph" << YAML::Value << kGraphFormatVersion;
-  e << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << g_.graph.name;
-  if (!g_.graph.description.empty())
-    e << YAML::Key << "description" << YAML::Value << YAML::DoubleQuoted << g_.graph.description;
-  e << YAML::Key << "graph_file" << YAML::Value << YAML::DoubleQuoted << (g_.graph.directory / fs::path(g_.graph.file).filename()).string();
-  e << YAML::Key << "estgraph_version" << YAML::Value << YAML::DoubleQuoted << ESTGRAPH_VERSION_STRING;
-  e << YAML::Key << "sdk_abi_version" << YAML::Value << ESTGRAPH_SDK_ABI_VERSION;
+  // The text is YAML::Emitter's (yaml_writer.hpp): --resume compares it with older campaigns'.
+  YamlWriter e;
+  auto entry = [&e](std::string_view key, std::string_view value) {
+    e.key(key);
+    e.plain(value);
+  };
+  auto quoted_entry = [&e](std::string_view key, std::string_view value) {
+    e.key(key);
+    e.double_quoted(value);
+  };
+  e.begin_map();
+  entry("estgraph", std::to_string(kGraphFormatVersion));
+  quoted_entry("name", g_.graph.name);
+  if (!g_.graph.description.empty()) quoted_entry("description", g_.graph.description);
+  quoted_entry("graph_file", (g_.graph.directory / fs::path(g_.graph.file).filename()).string());
+  quoted_entry("estgraph_version", ESTGRAPH_VERSION_STRING);
+  entry("sdk_abi_version", std::to_string(ESTGRAPH_SDK_ABI_VERSION));
   if (!g_.overrides.empty()) {
-    e << YAML::Key << "overrides" << YAML::Value << YAML::BeginSeq;
-    for (const ParameterOverride& o : g_.overrides) e << YAML::DoubleQuoted << o.argument;
-    e << YAML::EndSeq;
+    e.key("overrides");
+    e.begin_sequence();
+    for (const ParameterOverride& o : g_.overrides) e.double_quoted(o.argument);
+    e.end_sequence();
   }
-  e << YAML::Key << "experiment" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "mode" << YAML::Value << experiment_mode_name(mode_);
-  e << YAML::Key << "runs" << YAML::Value << runs_;
-  e << YAML::Key << "seed" << YAML::Value << master_seed_;
+  e.key("experiment");
+  e.begin_map();
+  entry("mode", experiment_mode_name(mode_));
+  entry("runs", std::to_string(runs_));
+  entry("seed", std::to_string(master_seed_));
   if (g_.sweep) {
-    e << YAML::Key << "sweep" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "parameter" << YAML::Value
-      << g_.nodes[static_cast<std::size_t>(g_.sweep->node)].name + "." + g_.sweep->parameter;
-    e << YAML::Key << "values" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    e.key("sweep");
+    e.begin_map();
+    entry("parameter", g_.nodes[static_cast<std::size_t>(g_.sweep->node)].name + "." + g_.sweep->parameter);
+    e.key("values");
+    e.begin_flow_sequence();
     for (const Value& v : g_.sweep->values) emit_value(e, v);
-    e << YAML::EndSeq << YAML::EndMap;
+    e.end_flow_sequence();
+    e.end_map();
   }
   // Written before the first run: listing every seed of a huge campaign would cost memory and
   // disk with nothing run yet, and every seed follows from the master seed anyway.
   const int listed = std::min(runs_, kListedRunSeeds);
-  e << YAML::Key << "run_seeds" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int r = 0; r < listed; ++r) e << run_seed(master_seed_, r);
-  e << YAML::EndSeq;
+  e.key("run_seeds");
+  e.begin_flow_sequence();
+  for (int r = 0; r < listed; ++r) e.plain(std::to_string(run_seed(master_seed_, r)));
+  e.end_flow_sequence();
   if (listed < runs_)
-    e << YAML::Key << "run_seeds_listed" << YAML::Value << YAML::DoubleQuoted
-      << "the first " + std::to_string(listed) + " of " + std::to_string(runs_) +
-             "; run r's seed is Random::derive(seed, r)";
-  e << YAML::Key << "node_seeds" << YAML::Value
-    << YAML::DoubleQuoted << "Random::derive(run_seed, Random::hash(node name))";
-  e << YAML::EndMap;
-  e << YAML::Key << "nodes" << YAML::Value << YAML::BeginMap;
+    quoted_entry("run_seeds_listed", "the first " + std::to_string(listed) + " of " + std::to_string(runs_) +
+                                         "; run r's seed is Random::derive(seed, r)");
+  quoted_entry("node_seeds", "Random::derive(run_seed, Random::hash(node name))");
+  e.end_map();
+  e.key("nodes");
+  e.begin_map();
   for (std::size_t i = 0; i < g_.nodes.size(); ++i) {
     const ResolvedNode& n = g_.nodes[i];
-    e << YAML::Key << n.name << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "plugin" << YAML::Value << n.library->name();
-    e << YAML::Key << "kind" << YAML::Value << plugin_kind_name(n.kind);
-    e << YAML::Key << "version" << YAML::Value << YAML::DoubleQuoted << n.library->manifest().version;
-    e << YAML::Key << "library" << YAML::Value << YAML::DoubleQuoted << n.library->path().string();
-    e << YAML::Key << "inputs" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (int j : n.inputs) e << g_.nodes[static_cast<std::size_t>(j)].name;
-    e << YAML::EndSeq;
-    e << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
+    e.key(n.name);
+    e.begin_map();
+    entry("plugin", n.library->name());
+    entry("kind", plugin_kind_name(n.kind));
+    quoted_entry("version", n.library->manifest().version);
+    quoted_entry("library", n.library->path().string());
+    e.key("inputs");
+    e.begin_flow_sequence();
+    for (int j : n.inputs) e.plain(g_.nodes[static_cast<std::size_t>(j)].name);
+    e.end_flow_sequence();
+    e.key("params");
+    e.begin_map();
     for (const auto& [key, value] : n.parameters.values()) {
-      e << YAML::Key << key << YAML::Value;
+      e.key(key);
       emit_value(e, value);
     }
-    e << YAML::EndMap << YAML::EndMap;
+    e.end_map();
+    e.end_map();
   }
-  e << YAML::EndMap << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
+  e.end_map();
+  e.end_map();
+  return e.text() + "\n";
 }
 
 std::string statistics_json(const std::map<std::string, MetricStatistics>& statistics, const std::string& indent) {

@@ -47,6 +47,8 @@ function(estgraph_framework_test target)
 endfunction()
 
 estgraph_framework_test(test_framework_units units_test.cpp)
+estgraph_framework_test(test_framework_yaml_writer yaml_writer_test.cpp)
+target_link_libraries(test_framework_yaml_writer PRIVATE yaml-cpp)
 estgraph_framework_test(test_framework_plugins plugin_loading_test.cpp)
 estgraph_framework_test(test_framework_runner runner_test.cpp)
 estgraph_framework_test(test_framework_isolated_run isolated_run_test.cpp)
