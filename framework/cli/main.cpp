@@ -33,6 +33,7 @@
 #include "estgraph/framework/plugin_registry.hpp"
 #include "estgraph/framework/progress_display.hpp"
 #include "estgraph/framework/run_failure.hpp"
+#include "estgraph/framework/run_heap.hpp"
 #include "estgraph/version.hpp"
 
 namespace fw = estgraph::framework;
@@ -588,6 +589,7 @@ int main(int argc, char** argv) {
         }
         run_arguments.seed = value;
       }
+      fw::adopt_run_heap_policy(run_arguments.max_memory_mib.has_value());
       return command_run(plugin_paths, run_arguments);
     }
   } catch (const std::exception& e) {

@@ -34,6 +34,7 @@
 #include "estgraph/framework/progress_display.hpp"
 #include "estgraph/framework/results_folder.hpp"
 #include "estgraph/framework/run_outcome_codec.hpp"
+#include "estgraph/framework/run_heap.hpp"
 #include "estgraph/framework/run_reporter.hpp"
 #include "estgraph/framework/staged_results_folder.hpp"
 
@@ -423,6 +424,7 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics, std::ve
     if (!needed_[k]) continue;
     if (channel != nullptr) channel->node_started(i);
     const RunContext context = context_for(i);
+    advise_run_heap_growth();
     guarded(point, run, node, [&] {
       RunProfiler::NodeCall timed(profiling, i);
       switch (node.kind) {

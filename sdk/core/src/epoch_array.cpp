@@ -1,5 +1,6 @@
 #include "estgraph/epoch_array.hpp"
 
+#include <atomic>
 #include <cstdlib>
 #include <new>
 
@@ -16,14 +17,17 @@ namespace {
 // page keeps base pages (no rounding up: the resident set stays what the block uses). Smaller
 // blocks come from malloc as usual.
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
+std::atomic<bool> g_from_advised_heap{false};
 }  // namespace
+
+void set_epoch_blocks_from_advised_heap(bool advised) noexcept { g_from_advised_heap.store(advised); }
 
 double* allocate_epoch_block(std::size_t count) {
   if (count == 0) return nullptr;
   if (count > SIZE_MAX / sizeof(double)) throw std::bad_alloc();
   const std::size_t bytes = count * sizeof(double);
   void* block = nullptr;
-  if (bytes >= kHugePage) {
+  if (bytes >= kHugePage && !g_from_advised_heap.load(std::memory_order_relaxed)) {
     if (posix_memalign(&block, kHugePage, bytes) != 0) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     madvise(block, bytes, MADV_HUGEPAGE);  // advice only: without THP nothing changes

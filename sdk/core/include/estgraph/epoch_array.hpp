@@ -12,7 +12,8 @@
 /// Bind an entry with `auto` (`auto P = result.filtered_covariance[t];`, a Map): a
 /// `const Eigen::MatrixXd&` would bind to a temporary copy. Copying an array copies its values.
 /// Blocks from 2 MiB on are backed by transparent huge pages where the system offers them
-/// (Linux madvise), so that filling a 10^6-epoch result takes few page faults.
+/// (Linux madvise), so that filling a 10^6-epoch result takes few page faults; in `estgraph
+/// run` all blocks come from the host's heap, which is advised as a whole.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -28,6 +29,10 @@ namespace detail {
 /// The block of an EpochArray: `count` doubles, uninitialised (large ones huge-page backed).
 double* allocate_epoch_block(std::size_t count);
 void free_epoch_block(double* block) noexcept;
+/// Set by the host when its whole heap is advised for huge pages (framework/run_heap.hpp):
+/// blocks then come from malloc unaligned, contiguous with the rest of the heap (2 MiB
+/// alignment would leave resident gaps of up to 2 MiB beside every large block).
+void set_epoch_blocks_from_advised_heap(bool advised) noexcept;
 }  // namespace detail
 
 template <class Plain>  // Eigen::VectorXd or Eigen::MatrixXd
