@@ -95,3 +95,5 @@ foreach(plugin source_csv_measurements model_range_bearing filter_ukf smoother_u
 endforeach()
 # The SDK's contiguous per-epoch result storage.
 estgraph_framework_test(test_epoch_array epoch_array_test.cpp)
+# The host's heap policy (huge pages, no trimming), in process.
+estgraph_framework_test(test_run_heap run_heap_test.cpp)

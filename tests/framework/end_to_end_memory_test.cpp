@@ -12,6 +12,8 @@
 // grows with T.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -27,8 +29,8 @@ namespace {
 constexpr double kResultBytesPerEpoch = 928;
 constexpr double kMaxBytesPerEpoch = 1500;
 
-/// Peak resident set in bytes of `estgraph run` on the range-bearing graph over T epochs.
-double peak_resident_bytes(const fs::path& root, int epochs) {
+/// Resource usage of `estgraph run` on the range-bearing graph over T epochs, as a child.
+rusage run_range_bearing(const fs::path& root, int epochs) {
   const fs::path folder = root / ("T" + std::to_string(epochs));
   fs::create_directories(folder);
   bench::write_range_bearing_track(folder / "track.csv", epochs);
@@ -42,7 +44,12 @@ double peak_resident_bytes(const fs::path& root, int epochs) {
                         "-q", "--plugin-path", ESTGRAPH_BUILD_PLUGIN_DIR});
   EXPECT_TRUE(child.succeeded()) << "estgraph run failed at T = " << epochs;
   fs::remove_all(folder);  // written by this test
-  return 1024.0 * static_cast<double>(child.usage.ru_maxrss);
+  return child.usage;
+}
+
+/// Peak resident set in bytes of `estgraph run` on the range-bearing graph over T epochs.
+double peak_resident_bytes(const fs::path& root, int epochs) {
+  return 1024.0 * static_cast<double>(run_range_bearing(root, epochs).ru_maxrss);
 }
 
 TEST(EndToEndMemory, PeakResidentSetGrowsLinearlyWithBoundedBytesPerEpoch) {
@@ -68,6 +75,28 @@ TEST(EndToEndMemory, PeakResidentSetGrowsLinearlyWithBoundedBytesPerEpoch) {
   EXPECT_LT(overall, kMaxBytesPerEpoch);
   // Linear: the cost of an epoch does not grow with T (2 MiB huge pages round each block).
   EXPECT_NEAR(first, second, 0.25 * overall);
+}
+
+// The host's heap policy (framework/run_heap.hpp): a large run first touches its memory in
+// 2 MiB huge pages. Reference: in 4 KiB pages, touching the resident set takes ru_maxrss / 4 KiB
+// minor faults (30 000 at T = 10^5; 15 000 before the policy, when only result blocks from
+// 2 MiB on were advised); in huge pages a few hundred plus the process start (~400 at T = 10).
+TEST(EndToEndMemory, ALargeRunFirstTouchesItsMemoryInHugePages) {
+#ifdef ESTGRAPH_SANITIZED_BUILD
+  GTEST_SKIP() << "the heap policy is off in sanitizer builds";
+#endif
+  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string modes;
+  if (!std::getline(thp, modes) || modes.find("[never]") != std::string::npos)
+    GTEST_SKIP() << "transparent huge pages are not available here (" << modes << ")";
+  const fs::path root = fs::path(ESTGRAPH_TEST_WORK_DIR) / "end_to_end_page_faults";
+  fs::remove_all(root);  // this test's own scratch folder
+  const rusage usage = run_range_bearing(root, 100000);
+  const double base_pages = 1024.0 * static_cast<double>(usage.ru_maxrss) / 4096.0;
+  std::printf("[faults] T = 100000: %ld minor page faults, peak RSS %.1f MB (%.0f pages of 4 KiB)\n",
+              usage.ru_minflt, usage.ru_maxrss / 1024.0, base_pages);
+  EXPECT_LT(static_cast<double>(usage.ru_minflt), base_pages / 8)
+      << "most of the run's memory was first touched in 4 KiB pages";
 }
 
 }  // namespace
