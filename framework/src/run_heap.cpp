@@ -76,7 +76,11 @@ void adopt_run_heap_policy(bool address_space_limited) {
 #ifdef ESTGRAPH_RUN_HEAP_POLICY
   const std::lock_guard<std::mutex> lock(g_mutex);
   if (g_state.adopted || !malloc_uses_brk_heap()) return;
-  if (mallopt(M_MMAP_MAX, 0) != 1 || mallopt(M_TRIM_THRESHOLD, -1) != 1) return;
+  // One arena for all threads: worker threads' own arenas are separate mmap'd heaps that this
+  // advice would not reach (a 2-thread T = 10^5 campaign took 55 000 page faults with them, 800
+  // without). Contention stays low: storage is reused from run to run, so a run calls malloc
+  // little, and glibc's per-thread cache serves small blocks without the arena's lock.
+  if (mallopt(M_MMAP_MAX, 0) != 1 || mallopt(M_TRIM_THRESHOLD, -1) != 1 || mallopt(M_ARENA_MAX, 1) != 1) return;
   g_state.adopted = true;
   // With --max-memory the forked workers' RLIMIT_AS counts address space: reserving it (or
   // growing in 64 MiB steps) would make them fail early. They keep glibc's growth and 4 KiB pages.

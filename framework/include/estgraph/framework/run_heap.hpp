@@ -7,9 +7,10 @@
 /// On the VMs these figures come from, first touching memory in 4 KiB pages costs ~2.2 ms per
 /// MB and in huge pages ~0.06 ms per MB; before this policy page faults were the largest single
 /// cost of a 10^5-epoch run. adopt_run_heap_policy() sets glibc's malloc so that
-///   - every block, however large, comes from the main heap (M_MMAP_MAX = 0), and freed memory
-///     stays there for the next run (M_TRIM_THRESHOLD = -1): a campaign's later runs reuse
-///     memory already paged in, so per-run cost does not depend on when glibc trims;
+///   - every block, however large and from whichever thread, comes from the main heap
+///     (M_MMAP_MAX = 0, M_ARENA_MAX = 1), and freed memory stays there for the next run
+///     (M_TRIM_THRESHOLD = -1): a campaign's later runs reuse memory already paged in, so
+///     per-run cost does not depend on when glibc trims;
 ///   - the heap is grown once by a reservation (address space only: nothing is resident until
 ///     touched) and that reservation is advised MADV_HUGEPAGE, so first touching it takes one
 ///     page fault per 2 MiB; later growth comes in steps of M_TOP_PAD and is advised at the
@@ -18,8 +19,8 @@
 /// in the environment before the process starts.
 ///
 /// Not adopted (a no-op) in sanitizer builds (AddressSanitizer replaces malloc), without glibc,
-/// or when the heap does not move (another allocator). Worker threads' glibc arenas are not
-/// advised: a thread keeps its node outputs from run to run, so they page in once per thread.
+/// or when the heap does not move (another allocator). Threads that allocated before it keep
+/// their glibc arena.
 
 #include <cstddef>
 
