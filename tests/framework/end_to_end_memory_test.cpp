@@ -7,7 +7,7 @@
 // filtered and predicted, the prediction cross-covariance, the innovation (m = 2) and S_t, the
 // time and log-likelihood term; x, P, lag-one covariance and gain smoothed: 116 doubles), so
 // a measurement below that did not see the run; the data set, the CSV text and its cell table
-// add about 350 B, and 2 MiB huge pages round each block up. Above 1 500 B per epoch, storage
+// add about 350 B, and 2 MiB huge pages round the heap up. Above 1 500 B per epoch, storage
 // went back to one heap block per entry (1 600 B per epoch before issue 12) or something else
 // grows with T.
 #include <gtest/gtest.h>
@@ -73,7 +73,8 @@ TEST(EndToEndMemory, PeakResidentSetGrowsLinearlyWithBoundedBytesPerEpoch) {
               at_small / 1e6, at_middle / 1e6, at_large / 1e6, small, middle, large, overall, first, second);
   EXPECT_GT(overall, kResultBytesPerEpoch);
   EXPECT_LT(overall, kMaxBytesPerEpoch);
-  // Linear: the cost of an epoch does not grow with T (2 MiB huge pages round each block).
+  // Linear: the cost of an epoch does not grow with T (2 MiB huge pages round the heap, not
+  // each block: framework/run_heap.hpp).
   EXPECT_NEAR(first, second, 0.25 * overall);
 }
 
