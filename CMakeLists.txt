@@ -51,6 +51,15 @@ find_package(GeographicLib REQUIRED)
 find_package(CHOLMOD REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+# fast_float (header-only; Debian libfast-float-dev): the number parser of the CSV reader
+# (source.csv_measurements). Found on the system, never downloaded.
+find_path(ESTGRAPH_FAST_FLOAT_INCLUDE_DIR fast_float/fast_float.h)
+if(NOT ESTGRAPH_FAST_FLOAT_INCLUDE_DIR)
+  message(FATAL_ERROR "estgraph: fast_float not found (no fast_float/fast_float.h): install libfast-float-dev "
+                      "(scripts/install-dependencies.sh), or pass -DESTGRAPH_FAST_FLOAT_INCLUDE_DIR=<folder holding fast_float/>")
+endif()
+add_library(estgraph_fast_float INTERFACE IMPORTED)
+target_include_directories(estgraph_fast_float SYSTEM INTERFACE ${ESTGRAPH_FAST_FLOAT_INCLUDE_DIR})
 
 # MPI campaigns across processes and machines (mpirun -n K estgraph run graph.yaml;
 # docs/campaigns.md): optional. AUTO uses MPI when found (Debian: libopenmpi-dev openmpi-bin).

@@ -10,13 +10,14 @@ set(FILTER_TEST_PLUGIN_SOURCES
   ${PROJECT_SOURCE_DIR}/plugins/model/range_bearing/range_bearing_model.cpp
   ${PROJECT_SOURCE_DIR}/plugins/model/nonstationary_growth/nonstationary_growth_model.cpp
   ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements/csv_measurements_source.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements/csv_line_reader.cpp
   ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements/side_data_join.cpp
   ${PROJECT_SOURCE_DIR}/plugins/sink/consistency/consistency_sink.cpp
   ${PROJECT_SOURCE_DIR}/plugins/model/linear_gaussian/linear_gaussian_model.cpp
   ${PROJECT_SOURCE_DIR}/plugins/filter/kalman/kalman_filter.cpp
   ${PROJECT_SOURCE_DIR}/plugins/smoother/rts/rts_smoother.cpp)
 add_library(filter_test_support STATIC ${FILTER_TEST_PLUGIN_SOURCES})
-target_link_libraries(filter_test_support PUBLIC estgraph_estimation)
+target_link_libraries(filter_test_support PUBLIC estgraph_estimation estgraph_fast_float)
 
 foreach(name test_sigma_points test_linear_agreement test_range_bearing test_filter_errors test_filter_allocations test_nonstationary_growth
     test_csv_measurements test_csv_side_data test_monte_carlo_consistency test_small_kernels)

@@ -45,9 +45,10 @@ function(estgraph_fuzz_link target name)
     target_link_libraries(${target} PRIVATE estgraph_framework)
   elseif(name STREQUAL "csv_measurements")
     target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements/csv_measurements_source.cpp
+                                     ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements/csv_line_reader.cpp
                                      ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements/side_data_join.cpp)
     target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/source/csv_measurements)
-    target_link_libraries(${target} PRIVATE estgraph_sdk)
+    target_link_libraries(${target} PRIVATE estgraph_sdk estgraph_fast_float)
   elseif(name STREQUAL "scenario")
     target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/source/ins_gnss_simulator/scenario_file.cpp)
     target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/source/ins_gnss_simulator)

@@ -1,14 +1,14 @@
 #include "csv_measurements_source.hpp"
+#include "csv_line_reader.hpp"
+#include "csv_number.hpp"
 #include "side_data_join.hpp"
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -22,21 +22,16 @@ namespace estgraph::plugins {
 
 namespace {
 
-/// One field of a line: a slice of the text it was read from (surrounding spaces and one pair
-/// of double quotes removed). Offsets fit 32 bits: a data file has at most kMaxDataFileBytes.
+/// One field of the current line: a slice of it (surrounding spaces and one pair of double
+/// quotes removed), offsets from the start of the line (which is at most kMaxLineBytes long).
 struct Cell {
   std::uint32_t begin = 0;
   std::uint32_t size = 0;
 };
-static_assert(kMaxDataFileBytes <= UINT32_MAX, "Cell offsets are 32-bit");
+static_assert(kMaxLineBytes <= UINT32_MAX, "Cell offsets are 32-bit");
 
-struct Row {
-  int line = 0;                ///< 1-based
-  std::size_t line_begin = 0;  ///< offset of the line in the text (columns count from here)
-  std::size_t first_cell = 0;  ///< its cells are cells[first_cell, first_cell + column count)
-};
-
-bool is_space(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
+/// std::isspace in the "C" locale, without its call and table lookup per character.
+bool is_space(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
 
 /// [begin, end) without surrounding white space.
 void trim(std::string_view text, std::size_t& begin, std::size_t& end) {
@@ -44,15 +39,17 @@ void trim(std::string_view text, std::size_t& begin, std::size_t& end) {
   while (end > begin && is_space(text[end - 1])) --end;
 }
 
-/// Appends the fields of text[begin, end) to `cells`.
-void split(std::string_view text, std::size_t begin, std::size_t end, char delimiter, std::vector<Cell>& cells) {
-  std::size_t start = begin;
+/// The fields of `line`, replacing those in `cells`.
+void split(std::string_view line, char delimiter, std::vector<Cell>& cells) {
+  cells.clear();
+  const std::size_t end = line.size();
+  std::size_t start = 0;
   for (;;) {
-    const void* found = start < end ? std::memchr(text.data() + start, delimiter, end - start) : nullptr;
-    const std::size_t stop = found ? static_cast<std::size_t>(static_cast<const char*>(found) - text.data()) : end;
+    const void* found = start < end ? std::memchr(line.data() + start, delimiter, end - start) : nullptr;
+    const std::size_t stop = found ? static_cast<std::size_t>(static_cast<const char*>(found) - line.data()) : end;
     std::size_t first = start, last = stop;
-    trim(text, first, last);
-    if (last - first >= 2 && text[first] == '"' && text[last - 1] == '"') {
+    trim(line, first, last);
+    if (last - first >= 2 && line[first] == '"' && line[last - 1] == '"') {
       ++first;
       --last;
     }
@@ -70,7 +67,9 @@ bool equals_ignoring_case(std::string_view text, std::string_view lower) {
 }
 
 bool is_missing(std::string_view text) {
-  return text.empty() || equals_ignoring_case(text, "nan") || equals_ignoring_case(text, "na") ||
+  if (text.empty()) return true;
+  if ((text[0] >= '0' && text[0] <= '9') || text[0] == '.' || text[0] == '+') return false;  // most cells
+  return equals_ignoring_case(text, "nan") || equals_ignoring_case(text, "na") ||
          equals_ignoring_case(text, "null") || equals_ignoring_case(text, "-nan");
 }
 
@@ -81,46 +80,24 @@ std::string format(double value) {
   return out.str();
 }
 
-/// A CSV file read whole into memory and split into cells in place: no string per line or
-/// cell, numbers parsed with std::from_chars when asked for.
+/// A CSV file read row by row: the header line, then one data row at a time, split into
+/// cells in place in the line reader's buffer (no string per line or cell, no table of the
+/// file), numbers parsed when asked for.
 class CsvFile {
  public:
-  /// `header_only`: stop after the header line (Plugin::check_inputs reads no data row).
-  CsvFile(std::string path, char delimiter, bool header_only = false)
-      : path_(std::move(path)), delimiter_(delimiter) {
-    if (header_only) {
-      // Line by line: a large file is not read for its first lines.
-      std::ifstream in = open_regular_input_file(path_, "the CSV file", kMaxDataFileBytes);
-      std::string line;
-      for (int number = 1;; ++number) {
-        const LineRead read = read_bounded_line(in, line, kMaxLineBytes);
-        if (read == LineRead::EndOfFile) break;
-        if (read == LineRead::TooLong) throw_line_too_long(number);
-        if (number == 1) strip_utf8_bom(line);
-        take_line(line, 0, line.size(), number);
-        if (have_header_) break;
-      }
-    } else {
-      text_ = read_regular_input_file(path_, "the CSV file", kMaxDataFileBytes);
-      // The row and cell tables are sized once from the line count instead of growing by
-      // doubling, which copied them and paged them in again at every step.
-      line_count_ = 1 + static_cast<std::size_t>(std::count(text_.begin(), text_.end(), '\n'));
-      std::size_t begin = 0;
-      if (text_.compare(0, 3, "\xEF\xBB\xBF") == 0) begin = 3;  // a spreadsheet's UTF-8 byte-order mark
-      for (int number = 1; begin < text_.size(); ++number) {
-        const void* newline = std::memchr(text_.data() + begin, '\n', text_.size() - begin);
-        const std::size_t end = newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - text_.data())
-                                        : text_.size();
-        if (end - begin > kMaxLineBytes) throw_line_too_long(number);
-        take_line(text_, begin, end, number);
-        begin = end + 1;
-      }
-    }
-    if (!have_header_) throw DataError(path_ + ": the file has no header line (column names)");
+  /// Reads up to the header line (Plugin::check_inputs reads no data row). `count_rows`: count
+  /// the lines of the file first, for data_row_bound().
+  CsvFile(std::string path, char delimiter, std::size_t chunk_bytes, bool count_rows)
+      : lines_(std::move(path), chunk_bytes), delimiter_(delimiter) {
+    if (count_rows) line_count_ = lines_.count_lines();
+    std::string_view line;
+    while (!have_header_ && lines_.next(line)) take_header(line);
+    if (!have_header_) throw DataError(path_() + ": the file has no header line (column names)");
+    cells_.reserve(names_.size() + 1);
   }
 
   std::string where(int line, int column) const {
-    return path_ + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+    return path_() + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
   }
 
   /// Index of a column; DataError naming the header line and the available columns.
@@ -133,101 +110,98 @@ class CsvFile {
                     ") in the header; the columns are: " + printable_text(available, 2000));
   }
 
-  std::string_view text(const Row& row, int index) const {
-    const Cell& cell = cell_of(row, index);
-    return std::string_view(text_).substr(cell.begin, cell.size);
-  }
-  /// 1-based character position of a cell in its line.
-  int column_of(const Row& row, int index) const {
-    return static_cast<int>(cell_of(row, index).begin - row.line_begin) + 1;
+  /// Advances to the next data row (skipping comments and blank lines); false at the end.
+  bool next_row() {
+    std::string_view line;
+    while (lines_.next(line)) {
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      std::size_t first = 0, last = line.size();
+      trim(line, first, last);
+      if (first == last || line[first] == '#') continue;
+      const int number = lines_.line_number();
+      if ((rows_ + 1) * names_.size() > kMaxCsvCells)
+        throw DataError(where(number, 1) + "the file has more than " + std::to_string(kMaxCsvCells) +
+                        " cells (data rows × columns, here " + std::to_string(rows_ + 1) + " × " +
+                        std::to_string(names_.size()) + ") (docs/limits.md); split it, or drop the columns the graph "
+                        "does not read");
+      split(line, delimiter_, cells_);
+      if (cells_.size() != names_.size())
+        throw DataError(where(number, 1) + "expected " + std::to_string(names_.size()) +
+                        " fields as in the header (line " + std::to_string(header_line_) + "), got " +
+                        std::to_string(cells_.size()));
+      line_ = line;
+      ++rows_;
+      return true;
+    }
+    return false;
   }
 
-  /// The number in a cell; `allow_missing` maps empty/NaN cells to NaN, else they are errors.
-  double number(const Row& row, int index, bool allow_missing) const {
-    const std::string_view cell = text(row, index);
-    const std::string& name = names_[static_cast<std::size_t>(index)];
+  /// Of the current data row: its line number, a cell's text and 1-based character position.
+  int line() const { return lines_.line_number(); }
+  std::string_view text(int index) const {
+    const Cell& cell = cells_[static_cast<std::size_t>(index)];
+    return line_.substr(cell.begin, cell.size);
+  }
+  int column_of(int index) const { return static_cast<int>(cells_[static_cast<std::size_t>(index)].begin) + 1; }
+
+  /// The number in a cell of the current row; `allow_missing` maps empty/NaN cells to NaN,
+  /// else they are errors.
+  double number(int index, bool allow_missing) const {
+    const std::string_view cell = text(index);
     if (is_missing(cell)) {
       if (allow_missing) return std::nan("");
-      throw DataError(where(row.line, column_of(row, index)) + "column '" + name + "' is " +
-                      (cell.empty() ? std::string("empty") : "'" + printable_text(std::string(cell)) + "'") +
+      throw DataError(where(line(), column_of(index)) + "column '" + names_[static_cast<std::size_t>(index)] +
+                      "' is " + (cell.empty() ? std::string("empty") : "'" + printable_text(std::string(cell)) + "'") +
                       ", expected a number");
     }
-    const char* first = cell.data();
-    const char* const last = cell.data() + cell.size();
-    if (last - first > 1 && first[0] == '+' && first[1] != '-') ++first;  // from_chars takes no '+'
     double value = 0.0;
-    const auto [end, error] = std::from_chars(first, last, value);
-    if (error == std::errc::invalid_argument || end != last)
-      throw DataError(where(row.line, column_of(row, index)) + "'" + printable_text(std::string(cell)) +
-                      "' in column '" + printable_text(name) + "' is not a number");
-    if (error == std::errc::result_out_of_range || !std::isfinite(value))
-      throw DataError(where(row.line, column_of(row, index)) + "'" + printable_text(std::string(cell)) +
-                      "' in column '" + printable_text(name) + "' is not a finite number");
+    const CsvNumber parsed = parse_csv_number(cell, value);
+    if (parsed != CsvNumber::Finite)
+      throw DataError(where(line(), column_of(index)) + "'" + printable_text(std::string(cell)) + "' in column '" +
+                      printable_text(names_[static_cast<std::size_t>(index)]) + "' is not a " +
+                      (parsed == CsvNumber::NotANumber ? "number" : "finite number"));
     return value;
   }
 
-  const std::vector<Row>& rows() const { return rows_; }
   const std::vector<std::string>& names() const { return names_; }
   int header_line() const { return header_line_; }
-  const std::string& path() const { return path_; }
+  /// At least the data rows of the file (its lines after the header), when counted.
+  std::size_t data_row_bound() const { return line_count_ > static_cast<std::size_t>(header_line_) ? line_count_ - static_cast<std::size_t>(header_line_) : 0; }
 
  private:
-  const Cell& cell_of(const Row& row, int index) const { return cells_[row.first_cell + static_cast<std::size_t>(index)]; }
+  const std::string& path_() const { return lines_.path(); }
 
-  [[noreturn]] void throw_line_too_long(int number) const {
-    throw DataError(where(number, 1) + "the line is longer than " + std::to_string(kMaxLineBytes) +
-                    " bytes (docs/limits.md); is this a CSV text file?");
-  }
-
-  /// One line text[begin, end) (without its '\n'): skipped, the header, or a data row.
-  void take_line(std::string_view text, std::size_t begin, std::size_t end, int number) {
-    if (end > begin && text[end - 1] == '\r') --end;
-    std::size_t first = begin, last = end;
-    trim(text, first, last);
-    if (first == last || text[first] == '#') return;
-    if (have_header_ && (rows_.size() + 1) * names_.size() > kMaxCsvCells)
-      throw DataError(where(number, 1) + "the file has more than " + std::to_string(kMaxCsvCells) +
-                      " cells (data rows × columns, here " + std::to_string(rows_.size() + 1) + " × " +
-                      std::to_string(names_.size()) + ") (docs/limits.md); split it, or drop the columns the graph "
-                      "does not read");
-    const std::size_t first_cell = cells_.size();
-    split(text, begin, end, delimiter_, cells_);
-    if (!have_header_) {
-      header_line_ = number;
-      for (std::size_t k = first_cell; k < cells_.size(); ++k) {
-        const std::string name(text.substr(cells_[k].begin, cells_[k].size));
-        const int column = static_cast<int>(cells_[k].begin - begin) + 1;
-        if (name.empty()) throw DataError(where(number, column) + "empty column name in the header");
-        if (index_.count(name))
-          throw DataError(where(number, column) + "column '" + printable_text(name) + "' appears twice in the header");
-        index_[name] = static_cast<int>(names_.size());
-        names_.push_back(name);
-      }
-      cells_.resize(first_cell);  // the header's cells may point into a line that is not text_
-      have_header_ = true;
-      const std::size_t rows = std::min(line_count_, kMaxCsvCells / names_.size() + 1);
-      rows_.reserve(rows);
-      cells_.reserve(rows * names_.size());
-      return;
+  /// One line before the header: skipped (blank or a comment), or the header.
+  void take_header(std::string_view line) {
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    std::size_t first = 0, last = line.size();
+    trim(line, first, last);
+    if (first == last || line[first] == '#') return;
+    const int number = lines_.line_number();
+    split(line, delimiter_, cells_);
+    header_line_ = number;
+    for (const Cell& cell : cells_) {
+      const std::string name(line.substr(cell.begin, cell.size));
+      const int column = static_cast<int>(cell.begin) + 1;
+      if (name.empty()) throw DataError(where(number, column) + "empty column name in the header");
+      if (index_.count(name))
+        throw DataError(where(number, column) + "column '" + printable_text(name) + "' appears twice in the header");
+      index_[name] = static_cast<int>(names_.size());
+      names_.push_back(name);
     }
-    const std::size_t count = cells_.size() - first_cell;
-    if (count != names_.size())
-      throw DataError(where(number, 1) + "expected " + std::to_string(names_.size()) +
-                      " fields as in the header (line " + std::to_string(header_line_) + "), got " +
-                      std::to_string(count));
-    rows_.push_back({number, begin, first_cell});
+    have_header_ = true;
   }
 
-  std::string path_;
+  CsvLineReader lines_;
   char delimiter_ = ',';
-  std::string text_;  // the whole file; cells point into it
   bool have_header_ = false;
   int header_line_ = 0;
   std::vector<std::string> names_;
   std::map<std::string, int> index_;
-  std::vector<Cell> cells_;
-  std::vector<Row> rows_;
-  std::size_t line_count_ = 0;  // of text_ (0: header only): bounds the data rows
+  std::vector<Cell> cells_;  // of the current line
+  std::string_view line_;    // the current data row, in lines_' buffer
+  std::size_t rows_ = 0;     // data rows so far
+  std::size_t line_count_ = 0;
 };
 
 }  // namespace
@@ -274,7 +248,11 @@ PluginManifest CsvMeasurementsSource::manifest() {
   return m;
 }
 
-CsvMeasurementsSource::CsvMeasurementsSource(const Parameters& params) : node_(params.node()) {
+CsvMeasurementsSource::CsvMeasurementsSource(const Parameters& params)
+    : CsvMeasurementsSource(params, CsvLineReader::kDefaultChunkBytes) {}
+
+CsvMeasurementsSource::CsvMeasurementsSource(const Parameters& params, std::size_t read_chunk_bytes)
+    : node_(params.node()), chunk_bytes_(read_chunk_bytes) {
   path_ = params.string("path");
   layout_ = params.string("layout");
   const std::string& delimiter = params.string("delimiter");
@@ -339,7 +317,7 @@ CsvMeasurementsSource::CsvMeasurementsSource(const Parameters& params) : node_(p
 }
 
 void CsvMeasurementsSource::check_inputs() const {
-  const CsvFile file(path_, delimiter_, /*header_only=*/true);
+  const CsvFile file(path_, delimiter_, chunk_bytes_, /*count_rows=*/false);
   file.column(time_column_, "time_column");
   for (const auto& name : truth_columns_) file.column(name, "truth_columns");
   for (const auto& name : measurement_columns_) file.column(name, "measurement_columns");
@@ -360,8 +338,21 @@ DataSetPtr CsvMeasurementsSource::generate(const RunContext&) {
 
 bool CsvMeasurementsSource::same_data_every_run() const { return true; }
 
+namespace {
+
+/// The measurement id of a row of the long layout, where it is in the file and its text (to
+/// report a repeated id at its second row once the epoch is complete).
+struct IdCell {
+  int id = 0;
+  std::size_t order = 0;  // of the measurement in its epoch
+  int line = 0, column = 0;
+  std::string text;
+};
+
+}  // namespace
+
 DataSetPtr CsvMeasurementsSource::read() const {
-  const CsvFile file(path_, delimiter_);
+  CsvFile file(path_, delimiter_, chunk_bytes_, /*count_rows=*/true);
   const int time_index = file.column(time_column_, "time_column");
   std::vector<int> truth_index;
   for (const auto& name : truth_columns_) truth_index.push_back(file.column(name, "truth_columns"));
@@ -372,132 +363,76 @@ DataSetPtr CsvMeasurementsSource::read() const {
   data->attributes["path"] = Value::string(path_);
   data->attributes["layout"] = Value::string(layout_);
 
-  // Group the rows into epochs: one row each (wide) or consecutive equal times (long).
-  const auto& rows = file.rows();
-  std::vector<double> row_time(rows.size());
-  std::vector<std::pair<size_t, size_t>> groups;  // [begin, end) row indices
-  groups.reserve(rows.size());
-  for (size_t r = 0; r < rows.size(); ++r) {
-    row_time[r] = file.number(rows[r], time_index, false);
-    if (layout_ == "long" && !groups.empty() && row_time[groups.back().first] == row_time[r])
-      groups.back().second = r + 1;
-    else
-      groups.emplace_back(r, r + 1);
-  }
-  if (groups.empty())
-    throw DataError(file.where(file.header_line(), 1) + "the file has a header but no data rows");
+  const bool wide = layout_ == "wide";
+  // The data set is sized once from the line count, an upper bound of the epochs (exact for a
+  // wide file without comments): growing it by doubling would copy it and page it in again.
+  // Memory reserved beyond the epochs is never touched, so it takes no pages.
+  const std::size_t row_bound = file.data_row_bound();
+  data->epochs.reserve(row_bound);
+  Eigen::MatrixXd truth;
+  if (!truth_index.empty())
+    truth.resize(static_cast<Eigen::Index>(truth_index.size()), static_cast<Eigen::Index>(std::max<std::size_t>(row_bound, 1)));
 
-  // Column roles.
+  // Column roles (looked up at the first data row: a file without data rows is reported as such).
+  bool have_roles = false;
   std::vector<int> measurement_index;
   std::vector<int> ids;
   int id_index = -1, value_index = -1;
   std::vector<int> auxiliary_index;
-  if (layout_ == "wide") {
-    std::vector<std::string> columns = measurement_columns_;
-    if (columns.empty())
-      for (const auto& name : file.names())
-        if (name != time_column_ &&
-            std::find(truth_columns_.begin(), truth_columns_.end(), name) == truth_columns_.end())
-          columns.push_back(name);
-    for (size_t k = 0; k < columns.size(); ++k) {
-      measurement_index.push_back(file.column(columns[k], "measurement_columns"));
-      ids.push_back(column_ids_.empty() ? static_cast<int>(k) : column_ids_[k]);
+  const auto look_up_roles = [&] {
+    if (wide) {
+      std::vector<std::string> columns = measurement_columns_;
+      if (columns.empty())
+        for (const auto& name : file.names())
+          if (name != time_column_ &&
+              std::find(truth_columns_.begin(), truth_columns_.end(), name) == truth_columns_.end())
+            columns.push_back(name);
+      for (size_t k = 0; k < columns.size(); ++k) {
+        measurement_index.push_back(file.column(columns[k], "measurement_columns"));
+        ids.push_back(column_ids_.empty() ? static_cast<int>(k) : column_ids_[k]);
+      }
+      Value::List names;
+      for (const auto& name : columns) names.push_back(Value::string(name));
+      data->attributes["measurement_columns"] = Value::list(names);
+    } else {
+      id_index = file.column(id_column_, "id_column");
+      value_index = file.column(value_column_, "value_column");
+      for (const auto& name : auxiliary_columns_)
+        auxiliary_index.push_back(file.column(name, "auxiliary_columns"));
     }
-    Value::List names;
-    for (const auto& name : columns) names.push_back(Value::string(name));
-    data->attributes["measurement_columns"] = Value::list(names);
-  } else {
-    id_index = file.column(id_column_, "id_column");
-    value_index = file.column(value_column_, "value_column");
-    for (const auto& name : auxiliary_columns_)
-      auxiliary_index.push_back(file.column(name, "auxiliary_columns"));
-  }
+    have_roles = true;
+  };
 
-  const size_t first_epoch = has_initial_time_ ? 0 : 1;
-  const size_t T = groups.size() - first_epoch;
-  data->epochs.resize(T);
-  Eigen::MatrixXd truth;
-  if (!truth_index.empty()) truth.resize(static_cast<Eigen::Index>(truth_index.size()),
-                                         static_cast<Eigen::Index>(T + 1));
   double previous_time = has_initial_time_ ? initial_time_ : -INFINITY;
   int previous_line = 0;
+  std::size_t groups = 0;  // epochs begun: one row each (wide) or consecutive equal times (long)
 
-  // One epoch's measurements, reused from epoch to epoch.
+  // The epoch being read, reused from epoch to epoch.
+  double time = 0.0;
   std::vector<double> y;
   std::vector<int> epoch_ids;
-  std::vector<double> auxiliary;                 // row-major, auxiliary_index.size() per measurement
-  std::vector<std::pair<int, size_t>> id_rows;   // (id, row) of a long epoch, to find repeated ids
-  const size_t aux_count = auxiliary_index.size();
+  std::vector<double> auxiliary;  // row-major, auxiliary_index.size() per measurement
+  std::vector<IdCell> id_cells;   // of a long epoch, to find repeated ids
+  int first_measurement_line = 0, first_measurement_column = 0;
+  std::string first_measurement_name;
 
-  for (size_t g = 0; g < groups.size(); ++g) {
-    const Row& first = rows[groups[g].first];
-    const double time = row_time[groups[g].first];
-    if (!(time > previous_time)) {
-      throw DataError(file.where(first.line, file.column_of(first, time_index)) + "time " + format(time) +
-                      " does not increase (" +
-                      (previous_line > 0 ? "previous epoch at line " + std::to_string(previous_line) +
-                                               " has " + format(previous_time)
-                                         : "initial_time is " + format(previous_time)) +
-                      "); epochs must be in increasing time order");
-    }
-    previous_time = time;
-    previous_line = first.line;
-    const size_t column = has_initial_time_ ? g + 1 : g;  // epoch index in 0..T
-    for (size_t i = 0; i < truth_index.size(); ++i)
-      truth(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(column)) =
-          file.number(first, truth_index[i], false);
-
-    // Measurements of this epoch.
-    y.clear();
-    epoch_ids.clear();
-    auxiliary.clear();
-    id_rows.clear();
-    int first_measurement_line = 0, first_measurement_column = 0;
-    std::string first_measurement_name;
-    for (size_t r = groups[g].first; r < groups[g].second; ++r) {
-      const Row& row = rows[r];
-      if (layout_ == "wide") {
-        for (size_t k = 0; k < measurement_index.size(); ++k) {
-          const double value = file.number(row, measurement_index[k], true);
-          if (std::isnan(value)) continue;
-          if (y.empty()) {
-            first_measurement_line = row.line;
-            first_measurement_column = file.column_of(row, measurement_index[k]);
-            first_measurement_name = file.names()[static_cast<size_t>(measurement_index[k])];
-          }
-          y.push_back(value);
-          epoch_ids.push_back(ids[k]);
-        }
-      } else {
-        const double value = file.number(row, value_index, true);
-        if (std::isnan(value)) continue;
-        const double id = file.number(row, id_index, false);
-        if (id != std::floor(id) || id < 0 || id > 1e9)
-          throw DataError(file.where(row.line, file.column_of(row, id_index)) + "id '" +
-                          printable_text(std::string(file.text(row, id_index))) + "' is not a non-negative integer");
-        if (y.empty()) {
-          first_measurement_line = row.line;
-          first_measurement_column = file.column_of(row, value_index);
-          first_measurement_name = value_column_;
-        }
-        y.push_back(value);
-        epoch_ids.push_back(static_cast<int>(id));
-        id_rows.emplace_back(static_cast<int>(id), r);
-        for (int a : auxiliary_index) auxiliary.push_back(file.number(row, a, false));
+  const auto finish_epoch = [&] {
+    if (id_cells.size() > 1) {
+      // A repeated id is reported at its second row; of several, the one first in the file.
+      std::vector<std::pair<int, std::size_t>> by_id;
+      by_id.reserve(id_cells.size());
+      for (const IdCell& cell : id_cells) by_id.emplace_back(cell.id, cell.order);
+      std::sort(by_id.begin(), by_id.end());
+      std::size_t repeated = id_cells.size();
+      for (size_t k = 1; k < by_id.size(); ++k)
+        if (by_id[k].first == by_id[k - 1].first) repeated = std::min(repeated, by_id[k].second);
+      if (repeated < id_cells.size()) {
+        const IdCell& cell = id_cells[repeated];
+        throw DataError(file.where(cell.line, cell.column) + "id " + printable_text(cell.text) +
+                        " appears twice in the epoch at time " + format(time));
       }
     }
-    if (id_rows.size() > 1) {
-      // A repeated id is reported at its second row; of several, the one first in the file.
-      std::sort(id_rows.begin(), id_rows.end());
-      size_t repeated = rows.size();
-      for (size_t k = 1; k < id_rows.size(); ++k)
-        if (id_rows[k].first == id_rows[k - 1].first) repeated = std::min(repeated, id_rows[k].second);
-      if (repeated < rows.size())
-        throw DataError(file.where(rows[repeated].line, file.column_of(rows[repeated], id_index)) + "id " +
-                        printable_text(std::string(file.text(rows[repeated], id_index))) +
-                        " appears twice in the epoch at time " + format(time));
-    }
-
+    const size_t column = has_initial_time_ ? groups : groups - 1;  // epoch index in 0..T
     if (column == 0) {  // the prior epoch t_0
       if (!y.empty())
         throw DataError(file.where(first_measurement_line, first_measurement_column) +
@@ -506,17 +441,86 @@ DataSetPtr CsvMeasurementsSource::read() const {
                         "'" + first_measurement_name + "'); leave its measurement cells empty, or "
                         "set initial_time to make it epoch 1");
       data->initial_time = time;
-      continue;
+      return;
     }
-    MeasurementEpoch& epoch = data->epochs[column - 1];
+    MeasurementEpoch& epoch = data->epochs.emplace_back();
     epoch.time = time;
     epoch.y = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
     epoch.ids = epoch_ids;
     epoch.auxiliary = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        auxiliary.data(), static_cast<Eigen::Index>(y.size()), static_cast<Eigen::Index>(aux_count));
+        auxiliary.data(), static_cast<Eigen::Index>(y.size()), static_cast<Eigen::Index>(auxiliary_index.size()));
+  };
+
+  while (file.next_row()) {
+    const double row_time = file.number(time_index, false);
+    if (!have_roles) look_up_roles();
+    if (wide || groups == 0 || row_time != time) {
+      if (groups > 0) finish_epoch();
+      if (!(row_time > previous_time)) {
+        throw DataError(file.where(file.line(), file.column_of(time_index)) + "time " + format(row_time) +
+                        " does not increase (" +
+                        (previous_line > 0 ? "previous epoch at line " + std::to_string(previous_line) +
+                                                 " has " + format(previous_time)
+                                           : "initial_time is " + format(previous_time)) +
+                        "); epochs must be in increasing time order");
+      }
+      previous_time = row_time;
+      previous_line = file.line();
+      time = row_time;
+      const size_t column = has_initial_time_ ? groups + 1 : groups;  // epoch index in 0..T
+      ++groups;
+      if (!truth_index.empty()) {
+        if (static_cast<Eigen::Index>(column) >= truth.cols())  // only if the file grew since it was counted
+          truth.conservativeResize(Eigen::NoChange, 2 * truth.cols());
+        for (size_t i = 0; i < truth_index.size(); ++i)
+          truth(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(column)) = file.number(truth_index[i], false);
+      }
+      y.clear();
+      epoch_ids.clear();
+      auxiliary.clear();
+      id_cells.clear();
+    }
+
+    // Measurements of this row.
+    if (wide) {
+      for (size_t k = 0; k < measurement_index.size(); ++k) {
+        const double value = file.number(measurement_index[k], true);
+        if (std::isnan(value)) continue;
+        if (y.empty()) {
+          first_measurement_line = file.line();
+          first_measurement_column = file.column_of(measurement_index[k]);
+          first_measurement_name = file.names()[static_cast<size_t>(measurement_index[k])];
+        }
+        y.push_back(value);
+        epoch_ids.push_back(ids[k]);
+      }
+    } else {
+      const double value = file.number(value_index, true);
+      if (std::isnan(value)) continue;
+      const double id = file.number(id_index, false);
+      if (id != std::floor(id) || id < 0 || id > 1e9)
+        throw DataError(file.where(file.line(), file.column_of(id_index)) + "id '" +
+                        printable_text(std::string(file.text(id_index))) + "' is not a non-negative integer");
+      if (y.empty()) {
+        first_measurement_line = file.line();
+        first_measurement_column = file.column_of(value_index);
+        first_measurement_name = value_column_;
+      }
+      id_cells.push_back({static_cast<int>(id), y.size(), file.line(), file.column_of(id_index), std::string(file.text(id_index))});
+      y.push_back(value);
+      epoch_ids.push_back(static_cast<int>(id));
+      for (int a : auxiliary_index) auxiliary.push_back(file.number(a, false));
+    }
   }
+  if (groups == 0) throw DataError(file.where(file.header_line(), 1) + "the file has a header but no data rows");
+  finish_epoch();
+
   if (has_initial_time_) data->initial_time = initial_time_;
-  if (!truth_index.empty()) data->true_states = std::move(truth);
+  if (!truth_index.empty()) {
+    const Eigen::Index columns = static_cast<Eigen::Index>(data->epochs.size() + 1);
+    if (truth.cols() != columns) truth.conservativeResize(Eigen::NoChange, columns);
+    data->true_states = std::move(truth);
+  }
   Value::List auxiliary_names;
   for (const auto& name : auxiliary_columns_) auxiliary_names.push_back(Value::string(name));
   if (side_data_) {

@@ -26,8 +26,10 @@
 /// campaign: the host keeps this object for every run (same_data_every_run()), which share the
 /// parsed data set.
 ///
-/// The reader holds the file and a slice (8 bytes) per cell while it groups rows into epochs,
-/// so a file is refused beyond kMaxCsvCells data cells (docs/limits.md).
+/// The file is read in chunks through one reused buffer, each row parsed straight into the
+/// data set, which is sized once from the line count: reading takes the data set's memory and
+/// the buffer's, not the file's. A file is refused beyond kMaxCsvCells data cells
+/// (docs/limits.md), which bounds the data set.
 
 #include <cstddef>
 #include <mutex>
@@ -41,14 +43,16 @@
 
 namespace estgraph::plugins {
 
-/// Data rows × columns of one CSV file, at most (about 400 MB of cells): e.g. 1 million rows
-/// of 10 columns, a day at 10 Hz with 11 columns.
+/// Data rows × columns of one CSV file, at most (a data set of up to about 80 MB of values):
+/// e.g. 1 million rows of 10 columns, a day at 10 Hz with 11 columns.
 inline constexpr std::size_t kMaxCsvCells = 10'000'000;
 
 class CsvMeasurementsSource final : public Source {
  public:
   static PluginManifest manifest();
   explicit CsvMeasurementsSource(const Parameters& params);
+  /// Reads the file `read_chunk_bytes` at a time (tests: lines straddling chunk boundaries).
+  CsvMeasurementsSource(const Parameters& params, std::size_t read_chunk_bytes);
 
   DataSetPtr generate(const RunContext& context) override;
   bool same_data_every_run() const override;
@@ -60,6 +64,7 @@ class CsvMeasurementsSource final : public Source {
 
  private:
   std::string node_;
+  std::size_t chunk_bytes_;
   std::string path_;
   std::string layout_;
   char delimiter_ = ',';

@@ -1,0 +1,93 @@
+#include "csv_line_reader.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include "estgraph/error.hpp"
+#include "estgraph/input_file.hpp"
+
+namespace estgraph::plugins {
+
+CsvLineReader::CsvLineReader(std::string path, std::size_t chunk_bytes)
+    : path_(std::move(path)), in_(open_regular_input_file(path_, "the CSV file", kMaxDataFileBytes)) {
+  if (chunk_bytes == 0) throw std::invalid_argument("CsvLineReader: chunk_bytes must be positive");
+  buffer_.resize(chunk_bytes);
+}
+
+std::size_t CsvLineReader::count_lines() {
+  if (line_number_ != 0 || end_ != 0) throw std::logic_error("CsvLineReader::count_lines after next()");
+  std::size_t newlines = 0;
+  bool ends_with_newline = true;  // an empty file has no line
+  for (;;) {
+    const std::size_t bytes = read_some(buffer_.data(), buffer_.size());
+    if (bytes == 0) break;
+    for (const char *c = buffer_.data(), *end = c + bytes; (c = static_cast<const char*>(std::memchr(c, '\n', static_cast<std::size_t>(end - c)))) != nullptr; ++c)
+      ++newlines;
+    ends_with_newline = buffer_[bytes - 1] == '\n';
+  }
+  in_.clear();
+  in_.seekg(0);
+  if (!in_) refuse("a read error occurred");
+  bytes_read_ = 0;
+  return newlines + (ends_with_newline ? 0 : 1);
+}
+
+bool CsvLineReader::next(std::string_view& line) {
+  for (;;) {
+    const char* const data = buffer_.data();
+    const void* newline = begin_ < end_ ? std::memchr(data + begin_, '\n', end_ - begin_) : nullptr;
+    std::size_t stop = end_;
+    if (newline != nullptr) {
+      stop = static_cast<std::size_t>(static_cast<const char*>(newline) - data);
+    } else {
+      if (end_ - begin_ > kMaxLineBytes) throw_line_too_long(line_number_ + 1);
+      if (refill()) continue;
+      if (begin_ == end_) return false;  // the last line ended with '\n'
+    }
+    if (stop - begin_ > kMaxLineBytes) throw_line_too_long(line_number_ + 1);
+    line = std::string_view(data + begin_, stop - begin_);
+    begin_ = std::min(stop + 1, end_);
+    if (++line_number_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // a spreadsheet's BOM
+    return true;
+  }
+}
+
+bool CsvLineReader::refill() {
+  if (at_end_) return false;
+  if (begin_ > 0) {
+    std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
+    end_ -= begin_;
+    begin_ = 0;
+  }
+  // A line longer than the buffer: room for it (next() refuses one above kMaxLineBytes first).
+  if (end_ == buffer_.size()) buffer_.resize(2 * buffer_.size());
+  const std::size_t bytes = read_some(buffer_.data() + end_, buffer_.size() - end_);
+  if (bytes == 0) {
+    at_end_ = true;
+    return false;
+  }
+  end_ += bytes;
+  return true;
+}
+
+std::size_t CsvLineReader::read_some(char* to, std::size_t size) {
+  in_.read(to, static_cast<std::streamsize>(size));
+  if (in_.bad()) refuse("a read error occurred");
+  const std::size_t bytes = static_cast<std::size_t>(in_.gcount());
+  bytes_read_ += bytes;
+  if (bytes_read_ > kMaxDataFileBytes)
+    refuse("it grew past the limit of " + std::to_string(kMaxDataFileBytes) + " bytes while being read (docs/limits.md)");
+  return bytes;
+}
+
+void CsvLineReader::refuse(const std::string& problem) const {
+  throw DataError(path_ + ": cannot open the CSV file: " + problem);
+}
+
+void CsvLineReader::throw_line_too_long(int number) const {
+  throw DataError(path_ + ":" + std::to_string(number) + ":1: the line is longer than " + std::to_string(kMaxLineBytes) +
+                  " bytes (docs/limits.md); is this a CSV text file?");
+}
+
+}  // namespace estgraph::plugins
