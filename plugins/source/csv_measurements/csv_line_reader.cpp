@@ -35,18 +35,18 @@ std::size_t CsvLineReader::count_lines() {
 
 bool CsvLineReader::next(std::string_view& line) {
   for (;;) {
-    const char* const data = buffer_.data();
-    const void* newline = begin_ < end_ ? std::memchr(data + begin_, '\n', end_ - begin_) : nullptr;
-    std::size_t stop = end_;
+    const void* newline = begin_ < end_ ? std::memchr(buffer_.data() + begin_, '\n', end_ - begin_) : nullptr;
+    std::size_t stop;
     if (newline != nullptr) {
-      stop = static_cast<std::size_t>(static_cast<const char*>(newline) - data);
+      stop = static_cast<std::size_t>(static_cast<const char*>(newline) - buffer_.data());
     } else {
       if (end_ - begin_ > kMaxLineBytes) throw_line_too_long(line_number_ + 1);
       if (refill()) continue;
       if (begin_ == end_) return false;  // the last line ended with '\n'
+      stop = end_;                       // (refill() moved the rest to the front)
     }
     if (stop - begin_ > kMaxLineBytes) throw_line_too_long(line_number_ + 1);
-    line = std::string_view(data + begin_, stop - begin_);
+    line = std::string_view(buffer_.data() + begin_, stop - begin_);
     begin_ = std::min(stop + 1, end_);
     if (++line_number_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // a spreadsheet's BOM
     return true;
