@@ -12,7 +12,8 @@ namespace estgraph::plugins {
 CsvLineReader::CsvLineReader(std::string path, std::size_t chunk_bytes)
     : path_(std::move(path)), in_(open_regular_input_file(path_, "the CSV file", kMaxDataFileBytes)) {
   if (chunk_bytes == 0) throw std::invalid_argument("CsvLineReader: chunk_bytes must be positive");
-  buffer_.resize(chunk_bytes);
+  buffer_.reset(new char[chunk_bytes]);  // uninitialised: every byte used is read first
+  capacity_ = chunk_bytes;
 }
 
 std::size_t CsvLineReader::count_lines() {
@@ -20,9 +21,9 @@ std::size_t CsvLineReader::count_lines() {
   std::size_t newlines = 0;
   bool ends_with_newline = true;  // an empty file has no line
   for (;;) {
-    const std::size_t bytes = read_some(buffer_.data(), buffer_.size());
+    const std::size_t bytes = read_some(buffer_.get(), capacity_);
     if (bytes == 0) break;
-    for (const char *c = buffer_.data(), *end = c + bytes; (c = static_cast<const char*>(std::memchr(c, '\n', static_cast<std::size_t>(end - c)))) != nullptr; ++c)
+    for (const char *c = buffer_.get(), *end = c + bytes; (c = static_cast<const char*>(std::memchr(c, '\n', static_cast<std::size_t>(end - c)))) != nullptr; ++c)
       ++newlines;
     ends_with_newline = buffer_[bytes - 1] == '\n';
   }
@@ -35,10 +36,10 @@ std::size_t CsvLineReader::count_lines() {
 
 bool CsvLineReader::next(std::string_view& line) {
   for (;;) {
-    const void* newline = begin_ < end_ ? std::memchr(buffer_.data() + begin_, '\n', end_ - begin_) : nullptr;
+    const void* newline = begin_ < end_ ? std::memchr(buffer_.get() + begin_, '\n', end_ - begin_) : nullptr;
     std::size_t stop;
     if (newline != nullptr) {
-      stop = static_cast<std::size_t>(static_cast<const char*>(newline) - buffer_.data());
+      stop = static_cast<std::size_t>(static_cast<const char*>(newline) - buffer_.get());
     } else {
       if (end_ - begin_ > kMaxLineBytes) throw_line_too_long(line_number_ + 1);
       if (refill()) continue;
@@ -46,7 +47,7 @@ bool CsvLineReader::next(std::string_view& line) {
       stop = end_;                       // (refill() moved the rest to the front)
     }
     if (stop - begin_ > kMaxLineBytes) throw_line_too_long(line_number_ + 1);
-    line = std::string_view(buffer_.data() + begin_, stop - begin_);
+    line = std::string_view(buffer_.get() + begin_, stop - begin_);
     begin_ = std::min(stop + 1, end_);
     if (++line_number_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // a spreadsheet's BOM
     return true;
@@ -56,13 +57,18 @@ bool CsvLineReader::next(std::string_view& line) {
 bool CsvLineReader::refill() {
   if (at_end_) return false;
   if (begin_ > 0) {
-    std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
+    std::memmove(buffer_.get(), buffer_.get() + begin_, end_ - begin_);
     end_ -= begin_;
     begin_ = 0;
   }
   // A line longer than the buffer: room for it (next() refuses one above kMaxLineBytes first).
-  if (end_ == buffer_.size()) buffer_.resize(2 * buffer_.size());
-  const std::size_t bytes = read_some(buffer_.data() + end_, buffer_.size() - end_);
+  if (end_ == capacity_) {
+    std::unique_ptr<char[]> larger(new char[2 * capacity_]);
+    std::memcpy(larger.get(), buffer_.get(), end_);
+    buffer_ = std::move(larger);
+    capacity_ *= 2;
+  }
+  const std::size_t bytes = read_some(buffer_.get() + end_, capacity_ - end_);
   if (bytes == 0) {
     at_end_ = true;
     return false;

@@ -12,9 +12,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <string_view>
-#include <vector>
 
 namespace estgraph::plugins {
 
@@ -47,7 +47,8 @@ class CsvLineReader {
 
   std::string path_;
   std::ifstream in_;
-  std::vector<char> buffer_;
+  std::unique_ptr<char[]> buffer_;
+  std::size_t capacity_ = 0;         // bytes of buffer_
   std::size_t begin_ = 0, end_ = 0;  // the unread bytes are buffer_[begin_, end_)
   bool at_end_ = false;              // of the file: buffer_ holds the rest
   std::uintmax_t bytes_read_ = 0;    // in this pass
