@@ -178,3 +178,18 @@ TEST(CsvStreaming, LineReaderCountsLinesThenReadsThemFromTheStart) {
   std::string_view line;
   EXPECT_FALSE(empty.next(line));
 }
+
+TEST(CsvStreaming, ARepeatedIdOfALongEpochIsReportedAtItsFirstSecondRow) {
+  // Ids 7, 2, 2, 7 at time 1: both repeat; the second 2 (line 5) comes first in the file.
+  const auto path = write("repeated_id.csv", "time,id,value\n0,,\n1,7,10\n1,2,11\n1, 2.0 ,12\n1,7,13\n2,7,14\n");
+  for (const std::size_t chunk : kChunkSizes)
+    EXPECT_EQ(error_of(path, chunk, {{"layout", text("long")}}),
+              path.string() + ":5:4: id 2.0 appears twice in the epoch at time 1")
+        << "chunk " << chunk;
+  // The same ids in separate epochs are fine.
+  const auto fine = write("ids_per_epoch.csv", "time,id,value\n0,,\n1,7,10\n1,2,11\n2,2,12\n2,7,13\n");
+  const auto data = read(fine, 3, {{"layout", text("long")}});
+  ASSERT_EQ(data->epoch_count(), 2);
+  EXPECT_EQ(data->epoch(2).ids, (std::vector<int>{2, 7}));
+  EXPECT_EQ(data->epoch(2).y, Eigen::Vector2d(12.0, 13.0));
+}

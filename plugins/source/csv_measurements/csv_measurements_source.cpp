@@ -413,14 +413,14 @@ DataSetPtr CsvMeasurementsSource::read() const {
   std::vector<int> epoch_ids;
   std::vector<double> auxiliary;  // row-major, auxiliary_index.size() per measurement
   std::vector<IdCell> id_cells;   // of a long epoch, to find repeated ids
+  std::vector<std::pair<int, std::size_t>> by_id;  // (id, order) of id_cells, sorted
   int first_measurement_line = 0, first_measurement_column = 0;
   std::string first_measurement_name;
 
   const auto finish_epoch = [&] {
     if (id_cells.size() > 1) {
       // A repeated id is reported at its second row; of several, the one first in the file.
-      std::vector<std::pair<int, std::size_t>> by_id;
-      by_id.reserve(id_cells.size());
+      by_id.clear();
       for (const IdCell& cell : id_cells) by_id.emplace_back(cell.id, cell.order);
       std::sort(by_id.begin(), by_id.end());
       std::size_t repeated = id_cells.size();

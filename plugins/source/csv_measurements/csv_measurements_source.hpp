@@ -22,8 +22,9 @@
 /// measurement by id, or by time and id, their other columns appended to the measurement's
 /// auxiliary data (after auxiliary_columns), in both layouts.
 ///
-/// Every error names file:line:column and what was expected; with several, the header's come
-/// first, then the first in the file (rows are read in order, each once). The file is read once per
+/// Every error names file:line:column and what was expected. Of several errors, the reader
+/// reports the first it meets: a column missing from the header (looked up at the first data
+/// row), then the rows in file order (each row is read once, in order). The file is read once per
 /// campaign: the host keeps this object for every run (same_data_every_run()), which share the
 /// parsed data set.
 ///
