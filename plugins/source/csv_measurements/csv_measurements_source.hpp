@@ -22,12 +22,16 @@
 /// measurement by id, or by time and id, their other columns appended to the measurement's
 /// auxiliary data (after auxiliary_columns), in both layouts.
 ///
-/// Every error names file:line:column and what was expected. The file is read once per
+/// Every error names file:line:column and what was expected. Of several errors, the reader
+/// reports the first it meets: a column missing from the header (looked up at the first data
+/// row), then the rows in file order (each row is read once, in order). The file is read once per
 /// campaign: the host keeps this object for every run (same_data_every_run()), which share the
 /// parsed data set.
 ///
-/// The reader holds the file and a slice (8 bytes) per cell while it groups rows into epochs,
-/// so a file is refused beyond kMaxCsvCells data cells (docs/limits.md).
+/// The file is read in chunks through one reused buffer, each row parsed straight into the
+/// data set, which is sized once from the line count: reading takes the data set's memory and
+/// the buffer's, not the file's. A file is refused beyond kMaxCsvCells data cells
+/// (docs/limits.md), which bounds the data set.
 
 #include <cstddef>
 #include <mutex>
@@ -41,14 +45,16 @@
 
 namespace estgraph::plugins {
 
-/// Data rows × columns of one CSV file, at most (about 400 MB of cells): e.g. 1 million rows
-/// of 10 columns, a day at 10 Hz with 11 columns.
+/// Data rows × columns of one CSV file, at most (a data set of up to about 80 MB of values):
+/// e.g. 1 million rows of 10 columns, a day at 10 Hz with 11 columns.
 inline constexpr std::size_t kMaxCsvCells = 10'000'000;
 
 class CsvMeasurementsSource final : public Source {
  public:
   static PluginManifest manifest();
   explicit CsvMeasurementsSource(const Parameters& params);
+  /// Reads the file `read_chunk_bytes` at a time (tests: lines straddling chunk boundaries).
+  CsvMeasurementsSource(const Parameters& params, std::size_t read_chunk_bytes);
 
   DataSetPtr generate(const RunContext& context) override;
   bool same_data_every_run() const override;
@@ -60,6 +66,7 @@ class CsvMeasurementsSource final : public Source {
 
  private:
   std::string node_;
+  std::size_t chunk_bytes_;
   std::string path_;
   std::string layout_;
   char delimiter_ = ',';
