@@ -189,8 +189,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const fs::path root = fs::temp_directory_path() / "estgraph_bench_end_to_end";
-    fs::remove_all(root);  // this program's own scratch folder
+    // This invocation's own scratch folder: two benchmarks at once must not share one.
+    std::string pattern = (fs::temp_directory_path() / "estgraph_bench_end_to_end.XXXXXX").string();
+    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("cannot create a folder in " + fs::temp_directory_path().string());
+    const fs::path root = pattern;
     std::printf("load average (1, 5, 15 min): %s\nestgraph: %s\n", load_average().c_str(), estgraph_executable.c_str());
     const fs::path small = prepare(root, kSmallEpochs);
     const fs::path big = prepare(root, epochs);
