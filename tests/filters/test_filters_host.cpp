@@ -71,7 +71,7 @@ TEST(FiltersThroughTheHost, RangeBearingUkfNeesAndNisInsideTheirChiSquareBands) 
     const estgraph::ChainResult* filter = find_node(nodes, "filter");
     ASSERT_NE(filter, nullptr);
     ASSERT_NE(filter->filter, nullptr);
-    ASSERT_TRUE(filter->model->true_states().has_value());
+    ASSERT_NE(filter->model->true_states(), nullptr);
     ukf.add(*filter->filter, *filter->model->true_states());
   };
   const auto result = estgraph::framework::run_experiment(config("range_bearing_ukf.yaml"), options);

@@ -3,6 +3,10 @@ add_executable(test_estimation_math test_estimation_math.cpp)
 target_link_libraries(test_estimation_math PRIVATE estgraph_estimation GTest::gtest_main)
 gtest_discover_tests(test_estimation_math)
 
+add_executable(test_chain_statistics test_chain_statistics.cpp)
+target_link_libraries(test_chain_statistics PRIVATE estgraph_estimation GTest::gtest_main)
+gtest_discover_tests(test_chain_statistics)
+
 # The plugin classes compiled directly into the test (no host needed), checked against the
 # independent references in reference_solutions.cpp.
 set(LINEAR_GAUSSIAN_PLUGIN_SOURCES

@@ -144,7 +144,7 @@ CampaignAccumulator::CampaignAccumulator() : state_(std::make_unique<State>()) {
 CampaignAccumulator::~CampaignAccumulator() = default;
 
 void CampaignAccumulator::add_run(const Model& model, const FilterResult& filtered, const SmootherResult& smoothed) {
-  const std::optional<Eigen::MatrixXd> truth = model.true_states();
+  const Eigen::MatrixXd* truth = model.true_states();
   if (!truth) throw DataError("CampaignAccumulator: the model has no true states");
   const int T = model.epoch_count();
   const Table& trajectory = model.data().require_series("truth.trajectory");

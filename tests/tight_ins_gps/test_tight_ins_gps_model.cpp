@@ -72,7 +72,7 @@ TEST(TightInsGpsModel, LinearErrorModelReproducesOpenLoopInsError) {
   ASSERT_TRUE(data->true_parameters.has_value());
   model->set_parameters(*data->true_parameters);
   const auto truth = model->true_states();
-  ASSERT_TRUE(truth.has_value());
+  ASSERT_NE(truth, nullptr);
   const int T = model->epoch_count();
   ASSERT_EQ(T, 510);
 
@@ -119,7 +119,7 @@ TEST(TightInsGpsModel, MeasurementAtTrueStateMatchesSimulatedPseudoranges) {
   auto model = make_model();
   model->bind(data);
   const auto truth = model->true_states();
-  ASSERT_TRUE(truth.has_value());
+  ASSERT_NE(truth, nullptr);
   double sum_squares = 0.0, worst = 0.0;
   int count = 0, min_satellites = 1000, max_satellites = 0;
   for (int t = 1; t <= model->epoch_count(); ++t) {
@@ -169,7 +169,7 @@ TEST(TightInsGpsModel, LeverArmMovesTheRangeByTheProjectedLeverArm) {
   with->bind(data);
   EXPECT_EQ(with->lever_arm(), lever);
   const auto truth = with->true_states();
-  ASSERT_TRUE(truth.has_value());
+  ASSERT_NE(truth, nullptr);
   const nav::EarthModel& earth = nav::EarthModel::wgs84();
   double worst = 0.0, largest_shift = 0.0;
   for (int t : {1, 60, 120, 200, 333, 510}) {
@@ -239,7 +239,7 @@ TEST(TightInsGpsModel, NominalBiasCompensationGivesKnownInput) {
   auto model = make_model({{"nominal_bias", Value::from_vector(theta)}, {"initial_parameters", Value::from_vector(theta)}});
   model->bind(data);
   const auto truth = model->true_states();
-  ASSERT_TRUE(truth.has_value());
+  ASSERT_NE(truth, nullptr);
   // u_t = C_t Θ_ref; with Θ = Θ_ref the drift is removed: the INS error stays small.
   EXPECT_TRUE(model->known_input(100).isApprox(model->parameter_matrix(100) * theta));
   double max_position = 0.0;

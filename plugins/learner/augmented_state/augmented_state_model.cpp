@@ -38,6 +38,15 @@ void AugmentedStateModel::refresh() {
       input_[k].head(n_) = inner_dynamics_->known_input(t);
     }
   }
+  // The truth is kept, not built per call: true_states() returns a pointer (sinks copy nothing).
+  true_states_.reset();
+  const Eigen::MatrixXd* inner_truth = inner_.true_states();
+  const DataSet& d = inner_.data();
+  if (inner_truth != nullptr && d.true_parameters && d.true_parameters->size() == p_) {
+    Eigen::MatrixXd& z = true_states_.emplace(N, inner_truth->cols());
+    z.topRows(n_) = *inner_truth;
+    z.bottomRows(p_) = d.true_parameters->replicate(1, inner_truth->cols());
+  }
 }
 
 void AugmentedStateModel::bind(DataSetPtr) {
@@ -88,16 +97,6 @@ void AugmentedStateModel::measurement_jacobian(int t, const Eigen::Ref<const Eig
                                                Eigen::Ref<Eigen::MatrixXd> H) const {
   H.setZero();
   inner_.jacobians()->measurement_jacobian(t, z.head(n_), H.leftCols(n_));
-}
-
-std::optional<Eigen::MatrixXd> AugmentedStateModel::true_states() const {
-  std::optional<Eigen::MatrixXd> inner = inner_.true_states();
-  const DataSet& d = inner_.data();
-  if (!inner || !d.true_parameters || d.true_parameters->size() != p_) return std::nullopt;
-  Eigen::MatrixXd z(n_ + p_, inner->cols());
-  z.topRows(n_) = *inner;
-  z.bottomRows(p_) = d.true_parameters->replicate(1, inner->cols());
-  return z;
 }
 
 }  // namespace estgraph::plugins

@@ -12,6 +12,7 @@
 /// The inner model must stay alive and keeps its own Θ (restored after every propagate()).
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "estgraph/model.hpp"
@@ -22,7 +23,8 @@ class AugmentedStateModel final : public Model, public LinearDynamics, public Li
  public:
   /// `theta_mean` (p) and `theta_covariance` (p x p) are the prior of Θ.
   AugmentedStateModel(Model& inner, const Eigen::VectorXd& theta_mean, const Eigen::MatrixXd& theta_covariance);
-  /// Recomputes the stored per-epoch matrices from the inner model (after it was relinearised).
+  /// Recomputes the stored per-epoch matrices and the truth from the inner model (after it was
+  /// relinearised).
   void refresh();
 
   void bind(DataSetPtr data) override;
@@ -45,7 +47,7 @@ class AugmentedStateModel final : public Model, public LinearDynamics, public Li
   const LinearDynamics* linear_dynamics() const override { return inner_dynamics_ ? this : nullptr; }
   const LinearMeasurement* linear_measurement() const override { return inner_.linear_measurement() ? this : nullptr; }
   const Jacobians* jacobians() const override { return inner_dynamics_ && inner_.jacobians() ? this : nullptr; }
-  std::optional<Eigen::MatrixXd> true_states() const override;
+  const Eigen::MatrixXd* true_states() const override { return true_states_ ? &*true_states_ : nullptr; }
 
   const Eigen::MatrixXd& transition_matrix(int t) const override { return transition_[static_cast<std::size_t>(t)]; }
   const Eigen::MatrixXd& parameter_matrix(int) const override { return no_parameters_; }
@@ -66,6 +68,7 @@ class AugmentedStateModel final : public Model, public LinearDynamics, public Li
   std::vector<Eigen::VectorXd> input_;
   mutable std::vector<Eigen::MatrixXd> measurement_matrix_;
   Eigen::MatrixXd no_parameters_;
+  std::optional<Eigen::MatrixXd> true_states_;  ///< [x_t; Θ_true], from refresh()
 };
 
 }  // namespace estgraph::plugins

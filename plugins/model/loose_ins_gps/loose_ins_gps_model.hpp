@@ -64,7 +64,7 @@ class LooseInsGpsModel final : public navigation::InsErrorStateModel<navigation:
 
   void measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y) const override;
 
-  std::optional<Eigen::MatrixXd> true_states() const override { return std::nullopt; }
+  const Eigen::MatrixXd* true_states() const override { return nullptr; }
 
   void measurement_jacobian(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
                             Eigen::Ref<Eigen::MatrixXd> H) const override;

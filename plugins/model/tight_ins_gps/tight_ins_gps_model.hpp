@@ -109,7 +109,7 @@ class TightInsGpsModel final : public navigation::InsErrorStateModel<TightInsGps
 
   void measure(int t, const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> y) const override;
 
-  std::optional<Eigen::MatrixXd> true_states() const override { return true_states_; }
+  const Eigen::MatrixXd* true_states() const override { return true_states_ ? &*true_states_ : nullptr; }
 
   void measurement_jacobian(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
                             Eigen::Ref<Eigen::MatrixXd> H) const override;

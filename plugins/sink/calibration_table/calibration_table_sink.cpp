@@ -48,7 +48,7 @@ struct HorizontalError {
 
 std::optional<HorizontalError> horizontal_error(const ChainResult& chain, const std::vector<std::string>& states) {
   if (chain.model == nullptr || chain.filter == nullptr || states.size() != 2) return std::nullopt;
-  const std::optional<Eigen::MatrixXd> truth = chain.model->true_states();
+  const Eigen::MatrixXd* truth = chain.model->true_states();
   if (!truth) return std::nullopt;
   const std::vector<std::string> names = chain.model->state_names();
   int index[2] = {-1, -1};

@@ -91,8 +91,7 @@ void EstimatesCsvSink::consume(const std::vector<ChainResult>& inputs, const Run
       names = chain.model->state_names();
     for (Eigen::Index i = static_cast<Eigen::Index>(names.size()); i < n; ++i)
       names.push_back("x" + std::to_string(i));
-    std::optional<Eigen::MatrixXd> truth;
-    if (stats.has_truth) truth = chain.model->true_states();
+    const Eigen::MatrixXd* truth = stats.has_truth ? chain.model->true_states() : nullptr;
 
     const std::filesystem::path path = context.output_directory / (chain.node + "_estimates.csv");
     std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "w"));

@@ -327,9 +327,8 @@ ChainQuantities collect_quantities(const ChainResult& chain, const Selection& se
     }
   }
   if (selection.truth) {
-    std::optional<Eigen::MatrixXd> truth = chain.model != nullptr ? chain.model->true_states() : std::nullopt;
-    if (truth && truth->rows() == n && truth->cols() == epochs) {
-      q.truth = std::move(*truth);
+    const Eigen::MatrixXd* truth = chain.model != nullptr ? chain.model->true_states() : nullptr;
+    if (truth != nullptr && truth->rows() == n && truth->cols() == epochs) {
       Quantity x;
       x.dataset = "true_state";
       x.column = "x_true";
@@ -338,7 +337,7 @@ ChainQuantities collect_quantities(const ChainResult& chain, const Selection& se
       x.rows = n;
       x.labels = q.state_names;
       x.units = q.state_units;
-      x.columns = q.truth.data();
+      x.columns = truth->data();
       q.quantities.push_back(x);
     } else {
       lack("true states (the model knows none)");

@@ -61,10 +61,11 @@ struct Quantity {
   const std::vector<double>* scalars = nullptr;
   const EpochVectors* vectors = nullptr;
   const EpochMatrices* matrices = nullptr;
-  /// rows x (T+1), column-major, column t = epoch t (truth). Points into ChainQuantities'
-  /// own storage (buffers, stable when it is moved).
+  /// rows x (T+1), column-major, column t = epoch t (truth, the model's own storage).
   const double* columns = nullptr;
-  const int* integers = nullptr;  ///< (T+1) x rows, row-major, -1 = padding; owned likewise
+  /// (T+1) x rows, row-major, -1 = padding; points into ChainQuantities' own tables (stable
+  /// when it is moved).
+  const int* integers = nullptr;
   const int* sizes = nullptr;     ///< m_t per epoch, for a padded integer quantity
 
   /// Number of values per epoch in HDF5 (rows·cols, or rows for scalars and vectors).
@@ -93,8 +94,7 @@ struct ChainQuantities {
   double log_likelihood = 0.0;           ///< log p(y_{1:T} | Θ) of the filter
   std::vector<std::string> parameter_names;
   Eigen::VectorXd parameters;            ///< Θ the results were computed with
-  // Owned tables the truth and integer quantities point at.
-  Eigen::MatrixXd truth;
+  // Owned tables the integer quantities point at.
   std::vector<int> measurement_count;
   std::vector<int> measurement_ids;
 };

@@ -53,7 +53,8 @@ void SummaryMetricsSink::consume(const std::vector<ChainResult>& inputs, const R
       const bool nis_known = chain.filter != nullptr && known != innovations.end();
       const estimation::ChainStatistics stats = estimation::compute_chain_statistics(
           chain, *estimates,
-          nis_known ? estimation::StatisticsParts::EstimatesOnly : estimation::StatisticsParts::All);
+          nis_known ? estimation::StatisticsParts::EstimatesOnly : estimation::StatisticsParts::All,
+          estimation::EpochSeries::Omitted);
       if (stats.has_truth) {
         std::vector<std::string> names = chain.model->state_names();
         for (Eigen::Index i = 0; i < stats.rmse.size(); ++i)

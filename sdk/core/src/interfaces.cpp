@@ -65,12 +65,12 @@ const Jacobians* Model::jacobians() const { return nullptr; }
 const GenerativeModel* Model::generative() const { return nullptr; }
 Relinearization* Model::relinearization() { return nullptr; }
 Relinearization::~Relinearization() = default;
-std::optional<Eigen::MatrixXd> Model::true_states() const {
+const Eigen::MatrixXd* Model::true_states() const {
   const DataSet& d = data();
   if (d.true_states && d.true_states->rows() == state_dimension() &&
       d.true_states->cols() == epoch_count() + 1)
-    return d.true_states;
-  return std::nullopt;
+    return &*d.true_states;
+  return nullptr;
 }
 
 void FilterResult::resize_for(const Model& model) {

@@ -150,9 +150,11 @@ class Model : public Plugin {
   /// nullptr unless the linearisation point can be moved (non-const: it changes the model).
   virtual Relinearization* relinearization();
 
-  /// True states n x (T+1) if known (for NEES and error metrics). Default: the data set's
-  /// true_states when their row count equals state_dimension().
-  virtual std::optional<Eigen::MatrixXd> true_states() const;
+  /// True states n x (T+1) if known (for NEES and error metrics), else nullptr. Points to
+  /// storage the model or its data set owns, valid until the next bind() or relinearize(), so
+  /// that sinks read the truth of a long run without copying it. Default: the data set's
+  /// true_states when they are state_dimension() x (epoch_count() + 1).
+  virtual const Eigen::MatrixXd* true_states() const;
 };
 
 }  // namespace estgraph

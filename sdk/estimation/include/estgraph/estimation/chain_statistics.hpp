@@ -57,12 +57,20 @@ enum class StatisticsParts {
   EstimatesOnly,   ///< has_innovations stays false
 };
 
-/// Computes the statistics of `estimates` (from select_estimates) of `chain`. Truth is taken
-/// from chain.model->true_states(). Throws NumericalError naming the epoch if a covariance
-/// is not positive definite.
-ChainStatistics compute_chain_statistics(const ChainResult& chain, const EstimateSeries& estimates);
-/// The same, computing only `parts`.
+/// Whether the per-epoch series (time, nees, nis, measurement_count) are kept. A summary needs
+/// only the means and the RMSE: without the series it touches no fresh memory per epoch.
+enum class EpochSeries {
+  Kept,
+  Omitted,  ///< time, nees, nis and measurement_count stay empty
+};
+
+/// Computes the statistics of `estimates` (from select_estimates) of `chain`. Truth is read in
+/// place from chain.model->true_states() (not copied). Throws NumericalError naming the
+/// matrix and the epoch if a covariance is not positive definite or has a non-finite entry
+/// (CholeskyFactorization's messages), DataError naming the epoch if a mean, covariance or
+/// innovation covariance has the wrong size.
 ChainStatistics compute_chain_statistics(const ChainResult& chain, const EstimateSeries& estimates,
-                                         StatisticsParts parts);
+                                         StatisticsParts parts = StatisticsParts::All,
+                                         EpochSeries series = EpochSeries::Kept);
 
 }  // namespace estgraph::estimation
