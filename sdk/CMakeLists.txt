@@ -20,7 +20,7 @@ target_include_directories(estgraph_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/core/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(estgraph_sdk PUBLIC Eigen3::Eigen Boost::headers)
+target_link_libraries(estgraph_sdk PUBLIC Eigen3::Eigen Boost::headers PRIVATE fmt::fmt)  # fmt: shortest_decimal.cpp
 # Host and every plugin must agree on these (PLATFORM.md: Boost.DLL on 1.74).
 target_compile_definitions(estgraph_sdk PUBLIC BOOST_DLL_USE_STD_FS)
 target_compile_features(estgraph_sdk PUBLIC cxx_std_17)

@@ -4,6 +4,10 @@ set(FULL_RESULTS_DIR ${PROJECT_SOURCE_DIR}/plugins/sink/full_results)
 set(FULL_RESULTS_COMMON_SOURCES ${FULL_RESULTS_DIR}/full_results_sink.cpp ${FULL_RESULTS_DIR}/chain_quantities.cpp
     ${FULL_RESULTS_DIR}/buffered_text_file.cpp ${FULL_RESULTS_DIR}/full_results_csv.cpp)
 
+add_executable(test_shortest_decimal test_shortest_decimal.cpp)
+target_link_libraries(test_shortest_decimal PRIVATE estgraph_sdk GTest::gtest_main)
+gtest_discover_tests(test_shortest_decimal)
+
 add_executable(test_full_results_without_hdf5 test_full_results_without_hdf5.cpp ${FULL_RESULTS_COMMON_SOURCES}
   ${FULL_RESULTS_DIR}/full_results_hdf5_unavailable.cpp)
 target_link_libraries(test_full_results_without_hdf5 PRIVATE estgraph_sdk GTest::gtest_main)

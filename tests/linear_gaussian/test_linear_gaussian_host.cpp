@@ -122,7 +122,7 @@ TEST(LinearGaussianThroughTheHost, ExampleGraphEqualsTheStackedProblem) {
     EXPECT_TRUE(metrics.count("metrics.kf.mean_nees"));
   }
 
-  // The estimates file of run 0 round-trips the smoothed mean at t = 0 exactly (%.17g).
+  // The estimates file of run 0 round-trips the smoothed mean at t = 0 exactly (shortest form).
   std::filesystem::path csv;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(out))
     if (entry.path().filename() == "rts_estimates.csv" &&

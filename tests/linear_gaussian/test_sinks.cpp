@@ -95,7 +95,7 @@ TEST(Sinks, EstimatesCsvAndSummaryMetricsMatchDirectComputations) {
       ASSERT_EQ(row.size(), expected_header.size());
       EXPECT_EQ(std::stod(row[0]), t * fixture::dt);
       for (int i = 0; i < 4; ++i) {
-        EXPECT_EQ(std::stod(row[static_cast<size_t>(1 + i)]), mean[t][i]);  // %.17g round trip
+        EXPECT_EQ(std::stod(row[static_cast<size_t>(1 + i)]), mean[t][i]);  // exact round trip
         EXPECT_EQ(std::stod(row[static_cast<size_t>(5 + i)]), std::sqrt(covariance[t](i, i)));
         EXPECT_EQ(std::stod(row[static_cast<size_t>(9 + i)]), truth(i, t));
       }

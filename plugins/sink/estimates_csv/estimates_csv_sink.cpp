@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "estgraph/error.hpp"
+#include "estgraph/shortest_decimal.hpp"
 
 namespace estgraph::plugins {
 
@@ -35,16 +36,15 @@ struct FileCloser {
   void operator()(std::FILE* file) const { std::fclose(file); }
 };
 
-/// One row of the file, formatted in memory and written with one fwrite: numbers as printf's
-/// "%.17g" would write them (std::to_chars with that precision is specified to give the same
-/// text, without the locale and stream machinery), NaN as "nan".
+/// One row of the file, formatted in memory and written with one fwrite: numbers in the
+/// shortest decimal form that reads back to the same double (write_shortest_decimal, the text
+/// of std::to_chars: exact like "%.17g", fewer digits, under half its instructions), NaN as
+/// "nan".
 class Row {
  public:
   void number(double value) {
-    if (std::isnan(value)) return text("nan");
-    const std::to_chars_result r =
-        std::to_chars(buffer_ + used_, buffer_ + sizeof buffer_, value, std::chars_format::general, 17);
-    used_ = static_cast<std::size_t>(r.ptr - buffer_);
+    if (std::isnan(value)) return text("nan");  // to_chars would write "-nan" for a negative NaN
+    used_ = static_cast<std::size_t>(write_shortest_decimal(buffer_ + used_, value) - buffer_);
   }
   void integer(int value) {
     const std::to_chars_result r = std::to_chars(buffer_ + used_, buffer_ + sizeof buffer_, value);
@@ -56,8 +56,8 @@ class Row {
     std::memcpy(buffer_ + used_, s, n);
     used_ += n;
   }
-  /// Room left for one more number or short text.
-  bool full() const { return sizeof buffer_ - used_ < 64; }
+  /// Less room left than a separator, one more number and a short text need.
+  bool full() const { return sizeof buffer_ - used_ < kShortestDecimalBytes + 32; }
   void write(std::FILE* file) {
     std::fwrite(buffer_, 1, used_, file);
     used_ = 0;

@@ -5,7 +5,9 @@
 ///     time[s], <state>..., sigma_<state>..., [true_<state>..., nees], [measurements, nis]
 /// (means, square roots of the covariance diagonal, truth and NEES when the model knows the
 /// true states, and the filter's NIS with the number of measurements m_t; NIS is "nan" where
-/// m_t = 0). Numbers are written with %.17g, so files round-trip exactly.
+/// m_t = 0). Numbers are written in the shortest decimal form that reads back to the same
+/// double (the text of std::to_chars: 0.1, 1e-07, 12.345678901234567), so files round-trip
+/// exactly.
 
 #include "estgraph/estimation/chain_statistics.hpp"
 #include "estgraph/plugin.hpp"

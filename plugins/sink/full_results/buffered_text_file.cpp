@@ -7,11 +7,12 @@
 #include <cstring>
 
 #include "estgraph/error.hpp"
+#include "estgraph/shortest_decimal.hpp"
 
 namespace estgraph::plugins::full_results {
 
 BufferedTextFile::BufferedTextFile(const std::filesystem::path& path, std::size_t buffer_bytes)
-    : path_(path), buffer_(std::max(buffer_bytes, 2 * kNumberBytes)) {
+    : path_(path), buffer_(std::max(buffer_bytes, 2 * kShortestDecimalBytes)) {
   file_.reset(std::fopen(path.c_str(), "wb"));
   if (!file_) throw DataError("cannot write " + path.string() + ": " + std::strerror(errno));
   // The buffer below is the only one: stdio's would copy every byte a second time.
@@ -39,9 +40,8 @@ void BufferedTextFile::text(std::string_view s) {
 
 void BufferedTextFile::number(double x) {
   if (std::isnan(x)) return text("nan");  // to_chars would write "-nan" for a negative NaN
-  reserve(kNumberBytes);
-  const std::to_chars_result r = std::to_chars(buffer_.data() + used_, buffer_.data() + buffer_.size(), x);
-  used_ = static_cast<std::size_t>(r.ptr - buffer_.data());
+  reserve(kShortestDecimalBytes);
+  used_ = static_cast<std::size_t>(write_shortest_decimal(buffer_.data() + used_, x) - buffer_.data());
 }
 
 void BufferedTextFile::integer(long long x) {

@@ -1,8 +1,9 @@
 #pragma once
 /// \file buffered_text_file.hpp
-/// A text file written through one fixed buffer: numbers are formatted with std::to_chars
-/// (shortest representation that reads back to the same double) straight into the buffer,
-/// which goes to the file with one fwrite whenever it fills. No per-cell stream or printf.
+/// A text file written through one fixed buffer: numbers are formatted in the shortest
+/// representation that reads back to the same double (write_shortest_decimal: the text of
+/// std::to_chars) straight into the buffer, which goes to the file with one fwrite whenever it
+/// fills. No per-cell stream or printf.
 
 #include <cstddef>
 #include <cstdio>
@@ -35,7 +36,7 @@ class BufferedTextFile {
   void close();
 
  private:
-  /// Room for one formatted number.
+  /// Room for one formatted integer (numbers: kShortestDecimalBytes).
   static constexpr std::size_t kNumberBytes = 32;
   void reserve(std::size_t bytes) {
     if (buffer_.size() - used_ < bytes) drain();

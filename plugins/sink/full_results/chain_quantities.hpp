@@ -75,7 +75,7 @@ struct Quantity {
   /// Entry (r, c) of epoch t (c = 0 for scalars and vectors); only where present().
   double value(int t, int r, int c) const;
   /// The width() values of epoch t, row-major, absent entries set to `absent` (NaN, or -1 for
-  /// integers): one pass per epoch without per-entry dispatch (the HDF5 writer's gather).
+  /// integers): one pass per epoch without per-entry dispatch (what both writers read).
   void gather(int t, double absent, double* out) const;
   /// m_t of a padded quantity; rows otherwise.
   int size_at(int t) const;

@@ -1,5 +1,8 @@
 #include "full_results_csv.hpp"
 
+#include <algorithm>
+#include <vector>
+
 #include "buffered_text_file.hpp"
 
 namespace estgraph::plugins::full_results {
@@ -40,11 +43,31 @@ void write_header(BufferedTextFile& out, const ChainQuantities& q) {
   out.character('\n');
 }
 
-void cell(BufferedTextFile& out, const Quantity& v, int t, int r, int c) {
-  out.character(',');
-  if (!v.present(t, r, c)) return;
-  if (v.integer) out.integer(static_cast<long long>(v.value(t, r, c)));
-  else out.number(v.value(t, r, c));
+/// The cells of one quantity at epoch t: its values gathered once (one Map per epoch instead
+/// of one per cell), absent ones (padding, before first_epoch) left empty.
+void write_cells(BufferedTextFile& out, const Quantity& v, int t, std::vector<double>& values) {
+  v.gather(t, 0.0, values.data());
+  const auto cell = [&](int r, int c) {
+    out.character(',');
+    if (!v.present(t, r, c)) return;
+    const double x = values[static_cast<std::size_t>(r * v.cols + c)];
+    if (v.integer) out.integer(static_cast<long long>(x));
+    else out.number(x);
+  };
+  switch (v.shape) {
+    case Shape::Scalar: cell(0, 0); break;
+    case Shape::Vector:
+      for (int k = 0; k < v.rows; ++k) cell(k, 0);
+      break;
+    case Shape::SymmetricMatrix:
+      for (int i = 0; i < v.rows; ++i)
+        for (int j = i; j < v.cols; ++j) cell(i, j);
+      break;
+    case Shape::Matrix:
+      for (int i = 0; i < v.rows; ++i)
+        for (int j = 0; j < v.cols; ++j) cell(i, j);
+      break;
+  }
 }
 
 }  // namespace
@@ -52,26 +75,14 @@ void cell(BufferedTextFile& out, const Quantity& v, int t, int r, int c) {
 void write_csv(const ChainQuantities& q, const std::filesystem::path& path) {
   BufferedTextFile out(path);
   write_header(out, q);
+  int width = 1;
+  for (const Quantity& v : q.quantities) width = std::max(width, v.width());
+  std::vector<double> values(static_cast<std::size_t>(width));
   for (int t = 0; t < q.epochs; ++t) {
     out.integer(t);
     out.character(',');
     out.number((*q.time)[static_cast<std::size_t>(t)]);
-    for (const Quantity& v : q.quantities) {
-      switch (v.shape) {
-        case Shape::Scalar: cell(out, v, t, 0, 0); break;
-        case Shape::Vector:
-          for (int k = 0; k < v.rows; ++k) cell(out, v, t, k, 0);
-          break;
-        case Shape::SymmetricMatrix:
-          for (int i = 0; i < v.rows; ++i)
-            for (int j = i; j < v.cols; ++j) cell(out, v, t, i, j);
-          break;
-        case Shape::Matrix:
-          for (int i = 0; i < v.rows; ++i)
-            for (int j = 0; j < v.cols; ++j) cell(out, v, t, i, j);
-          break;
-      }
-    }
+    for (const Quantity& v : q.quantities) write_cells(out, v, t, values);
     out.character('\n');
   }
   out.close();

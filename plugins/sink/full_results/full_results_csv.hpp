@@ -8,7 +8,7 @@
 ///     scalar         <column>
 /// Innovations are padded to the largest m_t of the run: cells beyond m_t are empty, as are
 /// the cross-covariances at t = 0. Numbers are the shortest decimals that read back to the
-/// same double (std::to_chars); "nan"/"inf" for non-finite values.
+/// same double (the text of std::to_chars); "nan"/"inf" for non-finite values.
 
 #include <filesystem>
 

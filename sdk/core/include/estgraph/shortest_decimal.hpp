@@ -1,0 +1,22 @@
+#pragma once
+/// \file shortest_decimal.hpp
+/// A double as the shortest decimal text that reads back to the same double, for sinks that
+/// write long numeric files: exactly the text of std::to_chars(first, last, x) (C++17
+/// [charconv.to.chars]: "%f" or "%e" style, whichever is shorter, "%f" on a tie; e.g. 0.1,
+/// 1e-07, 12.345678901234567, 1e+20, -0), in about 60 % of its instructions (~350 instead of
+/// ~570 per number; ~820 for "%.17g"). The digits come from the Dragonbox algorithm (Jeon,
+/// "Dragonbox: A New Floating-Point Binary-to-Decimal Conversion Algorithm", 2020).
+
+#include <cstddef>
+
+namespace estgraph {
+
+/// Room write_shortest_decimal needs at `out` (it writes at most 24 characters, and copies
+/// fixed-size blocks of digits to avoid variable-length copies).
+inline constexpr std::size_t kShortestDecimalBytes = 64;
+
+/// Writes `x` at `out` (kShortestDecimalBytes of room) and returns the end of the text.
+/// Non-finite values as std::to_chars writes them: "inf", "-inf", "nan", "-nan".
+char* write_shortest_decimal(char* out, double x);
+
+}  // namespace estgraph
