@@ -83,6 +83,11 @@ void Quantity::gather(int t, double absent, double* out) const {
   } else if (matrices != nullptr) {
     const auto M = (*matrices)[k];
     const int m = static_cast<int>(M.rows());  // == rows unless padded
+    if (m == rows && M.cols() == cols) {
+      // Column-major entry to the row-major table in one Eigen assignment (no per-entry test).
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(out, rows, cols) = M;
+      return;
+    }
     for (int r = 0; r < rows; ++r)
       for (int c = 0; c < cols; ++c) out[r * cols + c] = r < m && c < m ? M(r, c) : absent;
   } else if (columns != nullptr) {
@@ -91,6 +96,17 @@ void Quantity::gather(int t, double absent, double* out) const {
     const int m = size_at(t);
     for (int r = 0; r < rows; ++r) out[r] = r < m ? integers[k * static_cast<std::size_t>(rows) + static_cast<std::size_t>(r)] : absent;
   }
+}
+
+const double* Quantity::contiguous_values(int epochs) const {
+  if (padded || integer || first_epoch > 0) return nullptr;
+  if (scalars != nullptr) return scalars->data();
+  if (columns != nullptr) return columns;
+  // Entries are stored one after the other (epoch_array.hpp); with every entry of size rows
+  // (checked when collected) the block is the table.
+  if (vectors != nullptr && vectors->value_count() == static_cast<std::size_t>(epochs) * static_cast<std::size_t>(rows))
+    return vectors->data();
+  return nullptr;
 }
 
 namespace {

@@ -77,6 +77,11 @@ struct Quantity {
   /// The width() values of epoch t, row-major, absent entries set to `absent` (NaN, or -1 for
   /// integers): one pass per epoch without per-entry dispatch (what both writers read).
   void gather(int t, double absent, double* out) const;
+  /// All epochs' values as one row-major (T+1) x width() table in the results' own storage,
+  /// when they are stored that way (scalars, unpadded vectors, truth): the HDF5 writer writes
+  /// it without copying. nullptr otherwise (matrices are column-major per epoch, padded and
+  /// integer quantities are gathered).
+  const double* contiguous_values(int epochs) const;
   /// m_t of a padded quantity; rows otherwise.
   int size_at(int t) const;
 };

@@ -84,6 +84,9 @@ class Writer {
   void integer_attribute(hid_t object, const char* name, int value);
   void chain(hid_t run_group, const ChainQuantities& q);
   void quantity(hid_t group, const std::string& where, const ChainQuantities& q, const Quantity& v);
+  /// The values of `v` through the reused buffers, in blocks of `block` epochs.
+  void write_gathered(hid_t dataset, hid_t file_space, const Quantity& v, const hsize_t* dims, int rank,
+                      hsize_t block, const std::string& what);
   void time(hid_t group, const std::string& where, const ChainQuantities& q);
 
   const Hdf5Target& target_;
@@ -185,8 +188,20 @@ void Writer::quantity(hid_t group, const std::string& where, const ChainQuantiti
                             H5P_DEFAULT),
                  H5Dclose, what, target_.file);
 
+  if (const double* table = v.contiguous_values(q.epochs); table != nullptr && dims[0] > 0) {
+    check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, table), what);
+  } else {
+    write_gathered(dataset.get(), file_space.get(), v, dims, rank, block, what);
+  }
+  string_attribute(dataset.get(), "description", v.description);
+  if (!v.units.empty()) string_list_attribute(dataset.get(), "units", v.units);
+}
+
+void Writer::write_gathered(hid_t dataset, hid_t file_space, const Quantity& v, const hsize_t* dims, int rank,
+                            hsize_t block, const std::string& what) {
   // Streamed: epochs [first, first + count) are gathered into one buffer and written as a
   // hyperslab; padding is NaN (reals) or -1 (integers).
+  const int width = v.width();
   const double absent = v.integer ? -1.0 : std::numeric_limits<double>::quiet_NaN();
   reals_.resize(static_cast<std::size_t>(block) * static_cast<std::size_t>(width));
   if (v.integer) ints_.resize(reals_.size());
@@ -199,18 +214,13 @@ void Writer::quantity(hid_t group, const std::string& where, const ChainQuantiti
                      [](double x) { return static_cast<std::int32_t>(x); });
     hsize_t start[3] = {first, 0, 0};
     hsize_t extent[3] = {count, dims[1], dims[2]};
-    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, extent, nullptr), what);
+    check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, extent, nullptr), what);
     Handle memory_space(H5Screate_simple(rank, extent, nullptr), H5Sclose, what, target_.file);
     if (v.integer)
-      check(H5Dwrite(dataset.get(), H5T_NATIVE_INT32, memory_space.get(), file_space.get(), H5P_DEFAULT, ints_.data()),
-            what);
+      check(H5Dwrite(dataset, H5T_NATIVE_INT32, memory_space.get(), file_space, H5P_DEFAULT, ints_.data()), what);
     else
-      check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT,
-                     reals_.data()),
-            what);
+      check(H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space.get(), file_space, H5P_DEFAULT, reals_.data()), what);
   }
-  string_attribute(dataset.get(), "description", v.description);
-  if (!v.units.empty()) string_list_attribute(dataset.get(), "units", v.units);
 }
 
 void Writer::chain(hid_t run_group, const ChainQuantities& q) {
