@@ -201,7 +201,7 @@ TEST(ChainStatistics, ACovarianceThatIsNotPositiveDefiniteNamesTheEpoch) {
   c.filter.filtered_covariance[4] = P;
   EXPECT_EQ(test_support::message_of<estgraph::NumericalError>(
                 [&] { estgraph::estimation::compute_chain_statistics(c.chain, c.estimates()); }),
-            "filtered covariance at epoch 4 is not positive definite (smallest eigenvalue -2, size 4)");
+            "filtered covariance of node 'filter' at epoch 4 is not positive definite (smallest eigenvalue -2, size 4)");
 }
 
 TEST(ChainStatistics, ANonFiniteCovarianceEntryNamesTheEpochAndEntry) {
@@ -209,7 +209,7 @@ TEST(ChainStatistics, ANonFiniteCovarianceEntryNamesTheEpochAndEntry) {
   c.filter.filtered_covariance[2](2, 1) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(test_support::message_of<estgraph::NumericalError>(
                 [&] { estgraph::estimation::compute_chain_statistics(c.chain, c.estimates()); }),
-            "filtered covariance at epoch 2 has a non-finite entry (nan at (2, 1), size 3)");
+            "filtered covariance of node 'filter' at epoch 2 has a non-finite entry (nan at (2, 1), size 3)");
 }
 
 TEST(ChainStatistics, AnInnovationCovarianceThatIsNotPositiveDefiniteNamesTheEpoch) {
@@ -219,7 +219,7 @@ TEST(ChainStatistics, AnInnovationCovarianceThatIsNotPositiveDefiniteNamesTheEpo
   c.filter.innovation_covariance[3] = S;
   EXPECT_EQ(test_support::message_of<estgraph::NumericalError>(
                 [&] { estgraph::estimation::compute_chain_statistics(c.chain, c.estimates()); }),
-            "innovation covariance S_t at epoch 3 is not positive definite (smallest eigenvalue 0, size 3)");
+            "innovation covariance S_t of node 'filter' at epoch 3 is not positive definite (smallest eigenvalue 0, size 3)");
 }
 
 TEST(ChainStatistics, ACovarianceOfTheWrongSizeNamesTheEpoch) {
@@ -227,7 +227,7 @@ TEST(ChainStatistics, ACovarianceOfTheWrongSizeNamesTheEpoch) {
   c.filter.filtered_covariance = with_entry(c.filter.filtered_covariance, 5, Eigen::MatrixXd::Identity(3, 3));
   EXPECT_EQ(test_support::message_of<estgraph::DataError>(
                 [&] { estgraph::estimation::compute_chain_statistics(c.chain, c.estimates()); }),
-            "filtered covariance at epoch 5 is 3 x 3, expected 4 x 4");
+            "filtered covariance of node 'filter' at epoch 5 is 3 x 3, expected 4 x 4");
 }
 
 TEST(ChainStatistics, AMeanOfTheWrongSizeNamesTheEpoch) {
@@ -235,7 +235,7 @@ TEST(ChainStatistics, AMeanOfTheWrongSizeNamesTheEpoch) {
   c.filter.filtered_mean = with_entry(c.filter.filtered_mean, 1, Eigen::VectorXd::Zero(5));
   EXPECT_EQ(test_support::message_of<estgraph::DataError>(
                 [&] { estgraph::estimation::compute_chain_statistics(c.chain, c.estimates()); }),
-            "filtered mean at epoch 1 has size 5, expected 4 (the size at epoch 0)");
+            "filtered mean of node 'filter' at epoch 1 has size 5, expected 4 (the size at epoch 0)");
 }
 
 TEST(ChainStatistics, AnInnovationCovarianceOfTheWrongSizeNamesTheEpoch) {
@@ -244,7 +244,7 @@ TEST(ChainStatistics, AnInnovationCovarianceOfTheWrongSizeNamesTheEpoch) {
   c.filter.innovation_covariance = with_entry(c.filter.innovation_covariance, 2, Eigen::MatrixXd::Identity(3, 3));
   EXPECT_EQ(test_support::message_of<estgraph::DataError>(
                 [&] { estgraph::estimation::compute_chain_statistics(c.chain, c.estimates()); }),
-            "innovation covariance S_t at epoch 2 is 3 x 3, expected 2 x 2");
+            "innovation covariance S_t of node 'filter' at epoch 2 is 3 x 3, expected 2 x 2");
 }
 
 TEST(ChainStatistics, FewerCovariancesThanMeansIsReported) {
@@ -254,5 +254,5 @@ TEST(ChainStatistics, FewerCovariancesThanMeansIsReported) {
   c.filter.filtered_covariance = shorter;
   EXPECT_EQ(test_support::message_of<estgraph::DataError>(
                 [&] { estgraph::estimation::compute_chain_statistics(c.chain, c.estimates()); }),
-            "filtered covariance has 5 entries, expected 6 (one per mean)");
+            "filtered covariance of node 'filter' has 5 entries, expected 6 (one per mean)");
 }

@@ -49,6 +49,11 @@ double squared_mahalanobis_checked(const Eigen::Ref<const Eigen::MatrixXd>& P, c
   return whitened.squaredNorm();
 }
 
+/// " of node '<node>'" for messages, so that a sink with several inputs says which one failed.
+std::string of_node(const ChainResult& chain) {
+  return chain.node.empty() ? std::string() : " of node '" + chain.node + "'";
+}
+
 [[noreturn]] void throw_wrong_size(const std::string& what, int epoch, Eigen::Index rows, Eigen::Index cols,
                                    Eigen::Index expected) {
   throw DataError(what + " at epoch " + std::to_string(epoch) + " is " + std::to_string(rows) + " x " +
@@ -81,7 +86,7 @@ ChainStatistics compute_chain_statistics(const ChainResult& chain, const Estimat
     stats.has_truth = true;
     if (keep_series) stats.nees.resize(static_cast<size_t>(count));
     stats.rmse = Eigen::VectorXd::Zero(n);
-    const std::string what = estimates.label + " covariance";
+    const std::string what = estimates.label + " covariance" + of_node(chain);
     if (static_cast<int>(covariance.size()) != count)
       throw DataError(what + " has " + std::to_string(covariance.size()) + " entries, expected " +
                       std::to_string(count) + " (one per mean)");
@@ -91,7 +96,7 @@ ChainStatistics compute_chain_statistics(const ChainResult& chain, const Estimat
       const auto x = mean[static_cast<size_t>(t)];
       const auto P = covariance[static_cast<size_t>(t)];
       if (x.size() != n)
-        throw DataError(estimates.label + " mean at epoch " + std::to_string(t) + " has size " +
+        throw DataError(estimates.label + " mean" + of_node(chain) + " at epoch " + std::to_string(t) + " has size " +
                         std::to_string(x.size()) + ", expected " + std::to_string(n) + " (the size at epoch 0)");
       if (P.rows() != n || P.cols() != n) throw_wrong_size(what, t, P.rows(), P.cols(), n);
       error = x - truth->col(t);
@@ -109,9 +114,9 @@ ChainStatistics compute_chain_statistics(const ChainResult& chain, const Estimat
   if (parts == StatisticsParts::All && chain.filter != nullptr &&
       static_cast<int>(chain.filter->innovation.size()) == count) {
     const FilterResult& filter = *chain.filter;
-    const char* what = "innovation covariance S_t";
+    const std::string what = "innovation covariance S_t" + of_node(chain);
     if (static_cast<int>(filter.innovation_covariance.size()) != count)
-      throw DataError(std::string(what) + " has " + std::to_string(filter.innovation_covariance.size()) +
+      throw DataError(what + " has " + std::to_string(filter.innovation_covariance.size()) +
                       " entries, expected " + std::to_string(count) + " (one per innovation)");
     stats.has_innovations = true;
     if (keep_series) {
@@ -129,7 +134,7 @@ ChainStatistics compute_chain_statistics(const ChainResult& chain, const Estimat
       if (S.rows() != m || S.cols() != m) throw_wrong_size(what, t, S.rows(), S.cols(), m);
       double nis;
       if (!detail::squared_mahalanobis(S.data(), r.data(), m, scratch, nis))
-        nis = squared_mahalanobis_checked(S, r.data(), what, t);
+        nis = squared_mahalanobis_checked(S, r.data(), what.c_str(), t);
       if (keep_series) stats.nis[static_cast<size_t>(t)] = nis;
       sum += nis;
       ++measured_epochs;

@@ -66,9 +66,10 @@ enum class EpochSeries {
 
 /// Computes the statistics of `estimates` (from select_estimates) of `chain`. Truth is read in
 /// place from chain.model->true_states() (not copied). Throws NumericalError naming the
-/// matrix and the epoch if a covariance is not positive definite or has a non-finite entry
-/// (CholeskyFactorization's messages), DataError naming the epoch if a mean, covariance or
-/// innovation covariance has the wrong size.
+/// matrix, the chain's node and the epoch if a covariance is not positive definite or has a
+/// non-finite entry ("smoothed covariance of node 'rts' at epoch 4 is not positive definite
+/// (smallest eigenvalue ..., size n)", CholeskyFactorization's messages), DataError naming the
+/// same if a mean, covariance or innovation covariance has the wrong size.
 ChainStatistics compute_chain_statistics(const ChainResult& chain, const EstimateSeries& estimates,
                                          StatisticsParts parts = StatisticsParts::All,
                                          EpochSeries series = EpochSeries::Kept);
