@@ -256,3 +256,13 @@ TEST(ChainStatistics, FewerCovariancesThanMeansIsReported) {
                 [&] { estgraph::estimation::compute_chain_statistics(c.chain, c.estimates()); }),
             "filtered covariance of node 'filter' has 5 entries, expected 6 (one per mean)");
 }
+
+TEST(ChainStatistics, FewerInnovationCovariancesThanInnovationsIsReported) {
+  RandomChain c(2, 5, 12);
+  estgraph::EpochMatrices shorter;
+  for (int t = 0; t < 4; ++t) shorter.push_back(c.filter.innovation_covariance[static_cast<std::size_t>(t)]);
+  c.filter.innovation_covariance = shorter;
+  EXPECT_EQ(test_support::message_of<estgraph::DataError>(
+                [&] { estgraph::estimation::compute_chain_statistics(c.chain, c.estimates()); }),
+            "innovation covariance S_t of node 'filter' has 4 entries, expected 6 (one per innovation)");
+}
