@@ -83,6 +83,11 @@ void Quantity::gather(int t, double absent, double* out) const {
   } else if (matrices != nullptr) {
     const auto M = (*matrices)[k];
     const int m = static_cast<int>(M.rows());  // == rows unless padded
+    if (m == rows && M.cols() == cols) {
+      // Column-major entry to the row-major table in one Eigen assignment (no per-entry test).
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(out, rows, cols) = M;
+      return;
+    }
     for (int r = 0; r < rows; ++r)
       for (int c = 0; c < cols; ++c) out[r * cols + c] = r < m && c < m ? M(r, c) : absent;
   } else if (columns != nullptr) {
@@ -91,6 +96,17 @@ void Quantity::gather(int t, double absent, double* out) const {
     const int m = size_at(t);
     for (int r = 0; r < rows; ++r) out[r] = r < m ? integers[k * static_cast<std::size_t>(rows) + static_cast<std::size_t>(r)] : absent;
   }
+}
+
+const double* Quantity::contiguous_values(int epochs) const {
+  if (padded || integer || first_epoch > 0) return nullptr;
+  if (scalars != nullptr) return scalars->data();
+  if (columns != nullptr) return columns;
+  // Entries are stored one after the other (epoch_array.hpp); with every entry of size rows
+  // (checked when collected) the block is the table.
+  if (vectors != nullptr && vectors->value_count() == static_cast<std::size_t>(epochs) * static_cast<std::size_t>(rows))
+    return vectors->data();
+  return nullptr;
 }
 
 namespace {
@@ -327,9 +343,8 @@ ChainQuantities collect_quantities(const ChainResult& chain, const Selection& se
     }
   }
   if (selection.truth) {
-    std::optional<Eigen::MatrixXd> truth = chain.model != nullptr ? chain.model->true_states() : std::nullopt;
-    if (truth && truth->rows() == n && truth->cols() == epochs) {
-      q.truth = std::move(*truth);
+    const Eigen::MatrixXd* truth = chain.model != nullptr ? chain.model->true_states() : nullptr;
+    if (truth != nullptr && truth->rows() == n && truth->cols() == epochs) {
       Quantity x;
       x.dataset = "true_state";
       x.column = "x_true";
@@ -338,7 +353,7 @@ ChainQuantities collect_quantities(const ChainResult& chain, const Selection& se
       x.rows = n;
       x.labels = q.state_names;
       x.units = q.state_units;
-      x.columns = q.truth.data();
+      x.columns = truth->data();
       q.quantities.push_back(x);
     } else {
       lack("true states (the model knows none)");

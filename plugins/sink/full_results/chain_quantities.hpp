@@ -61,10 +61,11 @@ struct Quantity {
   const std::vector<double>* scalars = nullptr;
   const EpochVectors* vectors = nullptr;
   const EpochMatrices* matrices = nullptr;
-  /// rows x (T+1), column-major, column t = epoch t (truth). Points into ChainQuantities'
-  /// own storage (buffers, stable when it is moved).
+  /// rows x (T+1), column-major, column t = epoch t (truth, the model's own storage).
   const double* columns = nullptr;
-  const int* integers = nullptr;  ///< (T+1) x rows, row-major, -1 = padding; owned likewise
+  /// (T+1) x rows, row-major, -1 = padding; points into ChainQuantities' own tables (stable
+  /// when it is moved).
+  const int* integers = nullptr;
   const int* sizes = nullptr;     ///< m_t per epoch, for a padded integer quantity
 
   /// Number of values per epoch in HDF5 (rows·cols, or rows for scalars and vectors).
@@ -74,8 +75,13 @@ struct Quantity {
   /// Entry (r, c) of epoch t (c = 0 for scalars and vectors); only where present().
   double value(int t, int r, int c) const;
   /// The width() values of epoch t, row-major, absent entries set to `absent` (NaN, or -1 for
-  /// integers): one pass per epoch without per-entry dispatch (the HDF5 writer's gather).
+  /// integers): one pass per epoch without per-entry dispatch (what both writers read).
   void gather(int t, double absent, double* out) const;
+  /// All epochs' values as one row-major (T+1) x width() table in the results' own storage,
+  /// when they are stored that way (scalars, unpadded vectors, truth): the HDF5 writer writes
+  /// it without copying. nullptr otherwise (matrices are column-major per epoch, padded and
+  /// integer quantities are gathered).
+  const double* contiguous_values(int epochs) const;
   /// m_t of a padded quantity; rows otherwise.
   int size_at(int t) const;
 };
@@ -93,8 +99,7 @@ struct ChainQuantities {
   double log_likelihood = 0.0;           ///< log p(y_{1:T} | Θ) of the filter
   std::vector<std::string> parameter_names;
   Eigen::VectorXd parameters;            ///< Θ the results were computed with
-  // Owned tables the truth and integer quantities point at.
-  Eigen::MatrixXd truth;
+  // Owned tables the integer quantities point at.
   std::vector<int> measurement_count;
   std::vector<int> measurement_ids;
 };
