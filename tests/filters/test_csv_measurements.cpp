@@ -11,6 +11,7 @@
 #include "../../plugins/filter/ukf/unscented_kalman_filter.hpp"
 #include "../../plugins/source/csv_measurements/csv_measurements_source.hpp"
 #include "range_bearing_fixture.hpp"
+#include "../support/test_folder.hpp"
 
 using namespace filter_test;
 using estgraph::plugins::CsvMeasurementsSource;
@@ -19,8 +20,7 @@ using estgraph::Value;
 namespace {
 
 std::filesystem::path write(const std::string& name, const std::string& text) {
-  const auto folder = std::filesystem::temp_directory_path() / "estgraph_test_csv_measurements";
-  std::filesystem::create_directories(folder);
+  const auto folder = estgraph::testing::test_folder("estgraph_test_csv_measurements");
   const auto path = folder / name;
   std::ofstream(path) << text;
   return path;

@@ -9,6 +9,7 @@
 
 #include "../../plugins/source/csv_measurements/csv_measurements_source.hpp"
 #include "range_bearing_fixture.hpp"
+#include "../support/test_folder.hpp"
 
 using namespace filter_test;
 using estgraph::plugins::CsvMeasurementsSource;
@@ -17,8 +18,7 @@ using estgraph::Value;
 namespace {
 
 std::filesystem::path write(const std::string& name, const std::string& text) {
-  const auto folder = std::filesystem::temp_directory_path() / "estgraph_test_csv_side_data";
-  std::filesystem::create_directories(folder);
+  const auto folder = estgraph::testing::test_folder("estgraph_test_csv_side_data");
   const auto path = folder / name;
   std::ofstream(path) << text;
   return path;

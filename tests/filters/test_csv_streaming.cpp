@@ -12,6 +12,7 @@
 #include "../../plugins/source/csv_measurements/csv_line_reader.hpp"
 #include "../../plugins/source/csv_measurements/csv_measurements_source.hpp"
 #include "filter_test_support.hpp"
+#include "../support/test_folder.hpp"
 
 using namespace filter_test;
 using estgraph::plugins::CsvLineReader;
@@ -21,8 +22,7 @@ using estgraph::Value;
 namespace {
 
 std::filesystem::path write(const std::string& name, const std::string& text) {
-  const auto folder = std::filesystem::temp_directory_path() / "estgraph_test_csv_streaming";
-  std::filesystem::create_directories(folder);
+  const auto folder = estgraph::testing::test_folder("estgraph_test_csv_streaming");
   const auto path = folder / name;
   std::ofstream(path, std::ios::binary) << text;
   return path;

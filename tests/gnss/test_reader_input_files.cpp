@@ -17,6 +17,7 @@
 #include "estgraph/navigation/rinex_navigation_reader.hpp"
 #include "estgraph/navigation/rinex_observation_reader.hpp"
 #include "estgraph/navigation/rtklib_solution_file.hpp"
+#include "../support/test_folder.hpp"
 
 using namespace estgraph::navigation;
 namespace fs = std::filesystem;
@@ -24,8 +25,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path folder() {
-  const fs::path dir = fs::temp_directory_path() / "estgraph_reader_input_files";
-  fs::create_directories(dir);
+  const fs::path dir = estgraph::testing::test_folder("estgraph_reader_input_files");
   return dir;
 }
 

@@ -18,6 +18,7 @@
 
 #ifdef ESTGRAPH_HAVE_FRAMEWORK
 #include "estgraph/framework/experiment_runner.hpp"
+#include "../support/test_folder.hpp"
 #endif
 
 namespace estgraph {
@@ -42,8 +43,7 @@ Parameters make_parameters(const PluginManifest& manifest, std::map<std::string,
 }
 
 std::filesystem::path temporary(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "estgraph_navigation_tests";
-  std::filesystem::create_directories(dir);
+  const auto dir = estgraph::testing::test_folder("estgraph_navigation_tests");
   std::filesystem::remove_all(dir / name);  // this test's own folder, from an earlier run
   return dir / name;
 }

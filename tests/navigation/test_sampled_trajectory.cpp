@@ -23,6 +23,7 @@
 #include "ins_gnss_simulator_source.hpp"
 #include "navigation_test_support.hpp"
 #include "scenario_file.hpp"
+#include "../support/test_folder.hpp"
 
 namespace estgraph::navigation {
 namespace {
@@ -30,8 +31,7 @@ namespace {
 constexpr double kDegree = M_PI / 180.0;
 
 std::filesystem::path temporary(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "estgraph_sampled_trajectory_tests";
-  std::filesystem::create_directories(dir);
+  const auto dir = estgraph::testing::test_folder("estgraph_sampled_trajectory_tests");
   return dir / name;
 }
 
