@@ -81,15 +81,7 @@ void YamlWriter::before_scalar() {
   }
 }
 
-void YamlWriter::begin(Kind block, Kind flow) {
-  if (in_flow()) {
-    before_scalar();
-    out_ += flow == Kind::FlowMap ? '{' : '[';
-    stack_.push_back({flow});
-    return;
-  }
-  before_collection(block);
-}
+void YamlWriter::begin(Kind block, Kind flow) { before_collection(in_flow() ? flow : block); }
 
 void YamlWriter::before_collection(Kind kind) {
   if (kind == Kind::FlowMap || kind == Kind::FlowSequence) {
@@ -112,9 +104,10 @@ void YamlWriter::begin_sequence() { begin(Kind::BlockSequence, Kind::FlowSequenc
 void YamlWriter::begin_flow_map() { before_collection(Kind::FlowMap); }
 void YamlWriter::begin_flow_sequence() { before_collection(Kind::FlowSequence); }
 
-void YamlWriter::end_map() { end_sequence(); }
+void YamlWriter::end_map() { end(); }
+void YamlWriter::end_sequence() { end(); }
 
-void YamlWriter::end_sequence() {
+void YamlWriter::end() {
   if (stack_.empty()) throw std::logic_error("YamlWriter: end without begin");
   const Level level = stack_.back();
   stack_.pop_back();

@@ -30,8 +30,8 @@ class YamlWriter {
   /// A flow ("[a, b]", "{a: 1}") collection.
   void begin_flow_sequence();
   void begin_flow_map();
-  void end_flow_sequence() { end_sequence(); }
-  void end_flow_map() { end_map(); }
+  void end_flow_sequence() { end(); }
+  void end_flow_map() { end(); }
 
   /// A map key (written as YAML::Emitter writes a key scalar: plain when it can be).
   void key(std::string_view text);
@@ -55,6 +55,7 @@ class YamlWriter {
 
   bool in_flow() const;
   void begin(Kind block, Kind flow);
+  void end();
   void before_scalar();
   void before_collection(Kind kind);
   void write_scalar(std::string_view text, bool double_quoted_form);
