@@ -13,6 +13,7 @@
 #include <map>
 #include <regex>
 #include <sstream>
+#include "../support/test_files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,10 +23,7 @@ const fs::path kGraphs = ESTGRAPH_FRAMEWORK_GRAPHS;
 const fs::path kPlugins = ESTGRAPH_TEST_PLUGIN_DIR;
 const fs::path kWork = fs::path(ESTGRAPH_TEST_WORK_DIR) / "cli";
 
-struct CliResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using CliResult = estgraph::testing::ShellResult;
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
@@ -34,15 +32,7 @@ std::string quote(const std::string& s) { return "'" + s + "'"; }
 CliResult estgraph(const std::string& arguments, const std::string& environment = "") {
   const std::string command = "cd " + quote(kGraphs.string()) + " && env -u ESTGRAPH_PLUGIN_PATH " + environment + " " +
                               quote(ESTGRAPH_EXECUTABLE) + " " + arguments + " 2>&1";
-  CliResult result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return result;
+  return estgraph::testing::run_shell(command);
 }
 
 std::string good() { return "--plugin-path " + quote((kPlugins / "good").string()); }
@@ -50,7 +40,7 @@ std::string out(const std::string& name) { return "--out " + quote((kWork / name
 /// --out for a folder that starts from nothing (with its .failed/.interrupted siblings): a
 /// folder left by an older estgraph has no marker and would be refused.
 std::string fresh_out(const std::string& name) {
-  for (const char* suffix : {"", ".failed", ".interrupted"}) fs::remove_all(kWork / (name + suffix));
+  estgraph::testing::remove_results_folders(kWork / name);
   // A campaign that crashed here (a test of one) left a resumable staging folder, which a new
   // campaign of the folder would refuse to start over.
   std::error_code ec;
@@ -59,12 +49,7 @@ std::string fresh_out(const std::string& name) {
   return out(name);
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using estgraph::testing::read_file;
 
 // The host's SDK ABI version, as the messages print it.
 const std::string kAbi = std::to_string(ESTGRAPH_SDK_ABI_VERSION);
@@ -305,7 +290,7 @@ TEST(Cli, SetArgumentsAreValidatedLikeTheFile) {
   EXPECT_OUTPUT(r, "4 errors in toy_chain\\.yaml");
   const CliResult ok = estgraph("run toy_chain.yaml " + good() + " " + fresh_out("set") + " --runs 2 --set data.epochs=5 -q");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
-  EXPECT_NE(read(kWork / "set" / "metrics.csv").find(",5,"), std::string::npos);
+  EXPECT_NE(read_file(kWork / "set" / "metrics.csv").find(",5,"), std::string::npos);
 }
 
 TEST(Cli, ThrowingPluginIsReportedByNameAndTheHostSurvives) {
@@ -361,7 +346,7 @@ TEST(Cli, RefusesToOverwriteAForeignFolder) {
   const CliResult r = estgraph("run toy_chain.yaml " + good() + " " + out("foreign"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_OUTPUT(r, "^error: output folder /\\S+/foreign is not empty and holds no previous estgraph results");
-  EXPECT_EQ(read(kWork / "foreign" / "notes.txt"), "mine");
+  EXPECT_EQ(read_file(kWork / "foreign" / "notes.txt"), "mine");
 }
 
 void expect_identical_campaigns(const std::string& graph, const std::string& name, const std::string& extra) {
@@ -374,7 +359,7 @@ void expect_identical_campaigns(const std::string& graph, const std::string& nam
   for (const auto& [root, files] : {std::pair{kWork / (name + "_1"), &a}, std::pair{kWork / (name + "_2"), &b}})
     for (const auto& e : fs::recursive_directory_iterator(root))
       if (e.is_regular_file() && e.path().filename() != "timing.json")
-        (*files)[fs::relative(e.path(), root).string()] = read(e.path());
+        (*files)[fs::relative(e.path(), root).string()] = read_file(e.path());
   EXPECT_GE(a.size(), 20u * 2u + 3u);
   ASSERT_EQ(a.size(), b.size());
   for (const auto& [file, content] : a) {
@@ -402,7 +387,7 @@ std::map<std::string, std::string> tree(const fs::path& root) {
   std::map<std::string, std::string> files;
   if (!fs::exists(root)) return files;
   for (const auto& e : fs::recursive_directory_iterator(root))
-    files[fs::relative(e.path(), root).string()] = e.is_directory() ? "<folder>" : read(e.path());
+    files[fs::relative(e.path(), root).string()] = e.is_directory() ? "<folder>" : read_file(e.path());
   return files;
 }
 
@@ -418,7 +403,7 @@ TEST(Cli, SeedMustBeANonNegativeIntegerLikeInTheGraph) {
   EXPECT_OUTPUT(large, "^error: --seed: 18446744073709551616 is too large \\(at most 18446744073709551615\\)");
   const CliResult ok = estgraph("run toy_chain.yaml " + good() + " " + fresh_out("seed") + " --runs 1 -q --seed 18446744073709551615");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
-  EXPECT_NE(read(kWork / "seed" / "resolved.yaml").find("seed: 18446744073709551615"), std::string::npos);
+  EXPECT_NE(read_file(kWork / "seed" / "resolved.yaml").find("seed: 18446744073709551615"), std::string::npos);
 }
 
 TEST(Cli, RunsOnAModeSingleGraphIsAnError) {
@@ -464,7 +449,7 @@ TEST(Cli, AFailedRerunKeepsThePreviousResultsAndSaysWhereTheFailedOneIs) {
                         "covariance not positive definite at epoch 7 \\(/\\S+/rerun left as it was; partial results "
                         "and error\\.txt in /\\S+/rerun\\.failed\\)\n$");
   EXPECT_EQ(tree(kWork / "rerun"), before);
-  EXPECT_NE(read(kWork / "rerun.failed" / "error.txt").find("\nrun: 3\nnode: kf\n"), std::string::npos);
+  EXPECT_NE(read_file(kWork / "rerun.failed" / "error.txt").find("\nrun: 3\nnode: kf\n"), std::string::npos);
   // And a good rerun still replaces estgraph's own results.
   const CliResult again = estgraph("run toy_chain.yaml " + good() + " " + out("rerun") + " --runs 2 -q");
   EXPECT_EQ(again.exit_code, 0) << again.output;
@@ -485,13 +470,13 @@ TEST(Cli, FailedRunsAreListedLastAndExitThree) {
   EXPECT_OUTPUT(quiet, "^1 of 6 runs failed: run 3, node 'kf' \\(filter\\.throwing 6\\.6\\.6\\): deliberate failure in run 3");
   // When every run failed there is nothing to summarize: the campaign failed (exit 1) and the
   // previous results stay.
-  const auto before = read(kWork / "keep_going" / "metrics.csv");
+  const auto before = read_file(kWork / "keep_going" / "metrics.csv");
   const CliResult all = estgraph("run throwing.yaml " + good() + " " + out("keep_going") + " --set kf.run=-1 -q");
   EXPECT_EQ(all.exit_code, 1) << all.output;
   EXPECT_OUTPUT(all, "^error: run 0, node 'kf' \\(filter\\.throwing 6\\.6\\.6\\): deliberate failure in run 0: covariance not "
                      "positive definite at epoch 7 \\(all 6 runs failed\\) \\(/\\S+/keep_going left as it was; partial "
                      "results and error\\.txt in /\\S+/keep_going\\.failed\\)\n$");
-  EXPECT_EQ(read(kWork / "keep_going" / "metrics.csv"), before);
+  EXPECT_EQ(read_file(kWork / "keep_going" / "metrics.csv"), before);
 }
 
 TEST(Cli, IsolatedCrashesFailTheirRunOnly) {
@@ -502,7 +487,7 @@ TEST(Cli, IsolatedCrashesFailTheirRunOnly) {
                    "17: covariance not positive definite at epoch 7; run 60, node 'kf' \\(filter\\.throwing 6\\.6\\.6\\): "
                    "worker process killed by signal 11 \\(SIGSEGV\\); run 123, node 'kf' \\(filter\\.throwing 6\\.6\\.6\\): "
                    "deliberate failure in run 123: covariance not positive definite at epoch 7\n$");
-  const std::string csv = read(kWork / "faulty" / "failed_runs.csv");
+  const std::string csv = read_file(kWork / "faulty" / "failed_runs.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4) << csv;
   EXPECT_NE(csv.find("\n60,"), std::string::npos) << csv;
   // abort() and exit() in a plugin: the same, with their own cause.

@@ -21,6 +21,7 @@
 
 #include "estgraph/framework/mpi_launch.hpp"
 #include "estgraph/framework/run_outcome_codec.hpp"
+#include "../support/test_files.hpp"
 
 namespace fs = std::filesystem;
 namespace fw = estgraph::framework;
@@ -34,22 +35,9 @@ const std::string kMpirun = ESTGRAPH_TEST_MPIEXEC;  // "" without MPI
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
-struct CliResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using CliResult = estgraph::testing::ShellResult;
 
-CliResult shell(const std::string& command) {
-  CliResult result;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return result;
-}
+CliResult shell(const std::string& command) { return estgraph::testing::run_shell(command + " 2>&1"); }
 
 /// `estgraph run <arguments>` from the graphs folder, in `ranks` MPI processes (0: no mpirun).
 std::string command(int ranks, const std::string& arguments) {
@@ -61,17 +49,12 @@ std::string command(int ranks, const std::string& arguments) {
 }
 
 fs::path fresh(const std::string& name) {
-  for (const char* suffix : {"", ".failed", ".interrupted"}) fs::remove_all(kWork / (name + suffix));
+  estgraph::testing::remove_results_folders(kWork / name);
   fs::create_directories(kWork);
   return kWork / name;
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using estgraph::testing::read_file;
 
 /// Every file and folder under `root`, relative path -> content, with what depends on the wall
 /// time or the thread count masked: the "wall_time_seconds" of each summary.json, the contents
@@ -84,7 +67,7 @@ std::map<std::string, std::string> tree(const fs::path& root) {
       files[name] = "<folder>";
       continue;
     }
-    std::string text = read(e.path());
+    std::string text = read_file(e.path());
     if (e.path().filename() == "summary.json")
       text = std::regex_replace(text, std::regex("\"wall_time_seconds\": [0-9.e+-]+"), "\"wall_time_seconds\": T");
     if (e.path().filename() == "timing.json") text = "<timing>";
@@ -242,7 +225,7 @@ TEST(Mpi, FailedRunsAreRecordedAndTheOthersGoOn) {
   SKIP_WITHOUT_MPI();
   // Run 3 throws (throwing.yaml); 50 runs, so that other ranks run some of them.
   expect_identical_to_one_process("keep_going", "throwing.yaml --runs 50", 3);
-  EXPECT_EQ(read(kWork / "keep_going_2" / "failed_runs.csv").find("run,seed,node,plugin,message\n3,"), 0u);
+  EXPECT_EQ(read_file(kWork / "keep_going_2" / "failed_runs.csv").find("run,seed,node,plugin,message\n3,"), 0u);
   const CliResult quiet = shell(command(2, "throwing.yaml --runs 50 -q --out " + quote(fresh("keep_going_q").string())));
   EXPECT_EQ(quiet.exit_code, 3);
   EXPECT_EQ(count(quiet.output, "1 of 50 runs failed: run 3, node 'kf' (filter.throwing 6.6.6): deliberate failure in run 3"), 1)
@@ -280,7 +263,7 @@ TEST(Mpi, AResultsFolderThatIsNotEstgraphsIsRefusedOnceAndTheOtherRanksStop) {
   EXPECT_EQ(count(r.output, "error: output folder " + out.string() + " is not empty and holds no previous estgraph results"), 1)
       << r.output;
   EXPECT_EQ(count(r.output, "error: "), 1) << r.output;
-  EXPECT_EQ(read(out / "notes.txt"), "mine");
+  EXPECT_EQ(read_file(out / "notes.txt"), "mine");
   EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
 }
 
@@ -322,8 +305,8 @@ TEST(Mpi, ARankThatResolvesTheGraphDifferentlyIsNamedAndNothingRuns) {
 long rank_pid(int rank, const std::string& tag) {
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos || read(e.path() / "comm") != "estgraph\n") continue;
-    const std::string environment = '\0' + read(e.path() / "environ");
+    if (name.find_first_not_of("0123456789") != std::string::npos || read_file(e.path() / "comm") != "estgraph\n") continue;
+    const std::string environment = '\0' + read_file(e.path() / "environ");
     if (environment.find('\0' + tag + '\0') != std::string::npos &&
         environment.find(std::string(1, '\0') + "OMPI_COMM_WORLD_RANK=" + std::to_string(rank) + '\0') != std::string::npos)
       return std::stol(name);
@@ -366,11 +349,11 @@ TEST(Mpi, AKilledRankEndsTheCampaignWithAClearErrorAndLeavesAResumableFolder) {
       for (const auto& r : fs::directory_iterator(staging / "runs", ec)) runs_done += fs::exists(r.path() / "metrics.json");
     if (runs_done >= 6) victim = rank_pid(1, tag);
   }
-  ASSERT_GT(victim, 0) << "rank 1 not found; log:\n" << read(log);
+  ASSERT_GT(victim, 0) << "rank 1 not found; log:\n" << read_file(log);
   ASSERT_EQ(::kill(static_cast<pid_t>(victim), SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(::waitpid(shell_pid, &status, 0), shell_pid);
-  const CliResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), read(log)};
+  const CliResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), read_file(log)};
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_EQ(count(r.output, "error: "), 1) << r.output;
   EXPECT_OUTPUT(r, "\nerror: MPI rank 1 \\(pid " + std::to_string(victim) +
@@ -381,7 +364,7 @@ TEST(Mpi, AKilledRankEndsTheCampaignWithAClearErrorAndLeavesAResumableFolder) {
   EXPECT_EQ(tree(out), before) << "the results folder must stay as it was";
   EXPECT_FALSE(fs::exists(kWork / "killed.failed"));
   ASSERT_TRUE(fs::exists(staging)) << "the partial results stay in the staging folder";
-  EXPECT_NE(read(staging / ".estgraph-results").find("state running"), std::string::npos);
+  EXPECT_NE(read_file(staging / ".estgraph-results").find("state running"), std::string::npos);
   EXPECT_TRUE(fs::exists(staging / "runs" / "run-0000" / "metrics.json"));
 
   // The folder is resumable, here by a new MPI job (rank 0 journaled every rank's completed

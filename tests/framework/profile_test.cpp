@@ -17,6 +17,7 @@
 #include "estgraph/framework/experiment_runner.hpp"
 #include "estgraph/framework/run_profile.hpp"
 #include "estgraph/phase_timer.hpp"
+#include "../support/test_files.hpp"
 
 namespace fw = estgraph::framework;
 namespace fs = std::filesystem;
@@ -31,7 +32,7 @@ const fs::path kGood = fs::path(ESTGRAPH_TEST_PLUGIN_DIR) / "good";
 constexpr double kOuter = 20e-3, kInner = 8e-3, kRest = 5e-3;
 
 fw::RunOptions options(const std::string& out, int threads, bool profile = true) {
-  for (const char* suffix : {"", ".failed", ".interrupted"}) fs::remove_all(kWork / (out + suffix));
+  estgraph::testing::remove_results_folders(kWork / out);
   fw::RunOptions o;
   o.output_directory = kWork / out;
   o.threads = threads;

@@ -22,6 +22,7 @@
 #include "estgraph/framework/run_journal.hpp"
 #include "estgraph/framework/staged_results_folder.hpp"
 #include "estgraph/output_file.hpp"
+#include "../support/test_files.hpp"
 
 namespace fw = estgraph::framework;
 namespace fs = std::filesystem;
@@ -33,12 +34,7 @@ const fs::path kGraphs = ESTGRAPH_FRAMEWORK_GRAPHS;
 const fs::path kGood = fs::path(ESTGRAPH_TEST_PLUGIN_DIR) / "good";
 const fs::path kWork = fs::path(ESTGRAPH_TEST_WORK_DIR) / "results_folder_safety";
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using estgraph::testing::read_file;
 
 void write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -54,7 +50,7 @@ std::map<std::string, std::string> tree(const fs::path& root) {
     const std::string name = e.path().lexically_relative(root).generic_string();  // links not resolved
     if (e.is_symlink()) out[name] = "-> " + fs::read_symlink(e.path()).string();
     else if (e.is_directory()) out[name] = "<folder>";
-    else out[name] = read(e.path());
+    else out[name] = read_file(e.path());
   }
   return out;
 }
@@ -114,7 +110,7 @@ TEST(ResultsFolderSafety, AFileOrALinkGivenAsTheFolderIsRefused) {
   write(parent / "notes.txt", "mine");
   EXPECT_EQ(message_of<estgraph::ConfigError>([&] { run_toy(parent / "notes.txt"); }),
             "output folder " + (parent / "notes.txt").string() + " exists and is not a folder");
-  EXPECT_EQ(read(parent / "notes.txt"), "mine");
+  EXPECT_EQ(read_file(parent / "notes.txt"), "mine");
   // A link to a folder of estgraph's own: replacing "the folder" would replace the link.
   run_toy(parent / "real");
   fs::create_directory_symlink(parent / "real", parent / "link");
@@ -146,7 +142,7 @@ TEST(ResultsFolderSafety, ARerunReplacesEstgraphsOwnResults) {
   run_toy(out, 3);
   EXPECT_TRUE(fs::exists(out / "runs" / "run-0002" / "kf.csv"));
   EXPECT_EQ(fw::results_marker_state(out), "complete");
-  const std::string marker = read(out / ".estgraph-results");
+  const std::string marker = read_file(out / ".estgraph-results");
   EXPECT_EQ(marker.substr(0, marker.find('\n')), "estgraph-results 1");
   EXPECT_NE(marker.find("\nd runs/run-0002\n"), std::string::npos) << marker;
   EXPECT_NE(marker.find("\nf " + std::to_string(fs::file_size(out / "graph.yaml")) + " graph.yaml\n"), std::string::npos)
@@ -156,7 +152,7 @@ TEST(ResultsFolderSafety, ARerunReplacesEstgraphsOwnResults) {
   EXPECT_EQ(r.output_directory, fs::absolute(out));
   EXPECT_FALSE(fs::exists(out / "runs" / "run-0002"));
   EXPECT_EQ(names_in(out / "runs"), (std::vector<std::string>{"run-0000", "run-0001"}));
-  const std::string csv = read(out / "metrics.csv");
+  const std::string csv = read_file(out / "metrics.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
   EXPECT_EQ(names_in(parent), std::vector<std::string>{"out"});  // no temporary folder left behind
   // An empty folder is fine too (and becomes estgraph's).
@@ -214,7 +210,7 @@ TEST(ResultsFolderSafety, ALinkPlantedInTheFolderIsRefusedAndNotFollowed) {
                 "did not write): linked (symbolic link), runs/run-0000/kf.csv (symbolic link); move them out of the "
                 "folder or choose another folder with --out");
   EXPECT_EQ(tree(parent), before);
-  EXPECT_EQ(read(parent / "victim.txt"), "precious");
+  EXPECT_EQ(read_file(parent / "victim.txt"), "precious");
 }
 
 TEST(ResultsFolderSafety, FilesAddedDuringTheCampaignStopTheSwapAndTheNewResultsAreKept) {
@@ -232,7 +228,7 @@ TEST(ResultsFolderSafety, FilesAddedDuringTheCampaignStopTheSwapAndTheNewResults
                          " holds 1 entry estgraph did not write, so estgraph will not replace it (it never deletes "
                          "files it did not write): late.txt; move them out of the folder or choose another folder "
                          "with --out; the new results are kept in " + staging);
-  EXPECT_EQ(read(out / "late.txt"), "written while the campaign ran");
+  EXPECT_EQ(read_file(out / "late.txt"), "written while the campaign ran");
   EXPECT_TRUE(fs::exists(out / "runs" / "run-0001" / "kf.csv"));  // the previous results, untouched
   EXPECT_EQ(fw::results_marker_state(staging), "complete");
   EXPECT_TRUE(fs::exists(fs::path(staging) / "summary.json"));
@@ -264,7 +260,7 @@ TEST(ResultsFolderSafety, AFailedRunKeepsThePreviousResultsAndSaysWhatFailedInEr
     }
     EXPECT_EQ(tree(out), before);
     EXPECT_EQ(names_in(parent), (std::vector<std::string>{"out", "out.failed"}));
-    const std::string error = read(parent / "out.failed" / "error.txt");
+    const std::string error = read_file(parent / "out.failed" / "error.txt");
     EXPECT_EQ(error.substr(0, error.find("graph: ")), "status: failed\n");
     EXPECT_NE(error.find("\nrun: 3\nnode: kf\nmessage: run 3, node 'kf' (filter.throwing 6.6.6): deliberate failure in "
                          "run 3: covariance not positive definite at epoch 7\n"),
@@ -272,7 +268,7 @@ TEST(ResultsFolderSafety, AFailedRunKeepsThePreviousResultsAndSaysWhatFailedInEr
         << error;
     EXPECT_NE(error.find("\nresults_folder: " + out.string() + " (left as it was)\n"), std::string::npos) << error;
     EXPECT_EQ(fw::results_marker_state(parent / "out.failed"), "failed");
-    EXPECT_EQ(read(parent / "out.failed" / "graph.yaml"), read(kGraphs / "throwing.yaml"));
+    EXPECT_EQ(read_file(parent / "out.failed" / "graph.yaml"), read_file(kGraphs / "throwing.yaml"));
   }
   // A foreign .failed folder is not replaced either: the failed campaign stays in its
   // temporary folder, which the message names.
@@ -285,7 +281,7 @@ TEST(ResultsFolderSafety, AFailedRunKeepsThePreviousResultsAndSaysWhatFailedInEr
   EXPECT_NE(message.find("(" + out.string() + " left as it was; partial results and error.txt in " + staging + ")"),
             std::string::npos)
       << message;
-  EXPECT_EQ(read(parent / "out.failed" / "mine.txt"), "mine");
+  EXPECT_EQ(read_file(parent / "out.failed" / "mine.txt"), "mine");
   EXPECT_TRUE(fs::exists(fs::path(staging) / "error.txt"));
   EXPECT_EQ(tree(out), before);
   fs::remove_all(staging);
@@ -308,10 +304,10 @@ TEST(ResultsFolderSafety, AnInterruptedCampaignKeepsThePreviousResults) {
   EXPECT_EQ(r.output_directory, fs::path(out.string() + ".interrupted"));
   EXPECT_EQ(r.requested_directory, out);
   EXPECT_EQ(tree(out), before);
-  const std::string error = read(r.output_directory / "error.txt");
+  const std::string error = read_file(r.output_directory / "error.txt");
   EXPECT_EQ(error.substr(0, error.find('\n')), "status: interrupted");
   EXPECT_NE(error.find("\nmessage: interrupted after 1 of 5 runs\nruns_completed: 1 of 5\n"), std::string::npos) << error;
-  EXPECT_NE(read(r.output_directory / "summary.json").find("\"cancelled\": true"), std::string::npos);
+  EXPECT_NE(read_file(r.output_directory / "summary.json").find("\"cancelled\": true"), std::string::npos);
   EXPECT_EQ(r.metrics.size(), 1u);  // only the runs that completed hold storage
 }
 
@@ -415,7 +411,7 @@ TEST(ResultsFolderSafety, AStagingFolderIsMarkedFromItsCreationOn) {
 
 /// toy_chain.yaml with `replace` applied, written beside the test's folder (plugins by path).
 fs::path graph_variant(const std::string& name, const std::string& from, const std::string& to) {
-  std::string text = read(kGraphs / "toy_chain.yaml");
+  std::string text = read_file(kGraphs / "toy_chain.yaml");
   const std::size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
@@ -438,7 +434,7 @@ TEST(ResultsFolderSafety, AGraphCannotNameAResultsFolderOutsideTheWorkingDirecto
             std::string::npos);
   // The default folder results/<name>: a name of ".." would be the working directory's parent
   // (refused by the graph's name rule before the results folder is formed).
-  std::string text = read(kGraphs / "toy_chain.yaml");
+  std::string text = read_file(kGraphs / "toy_chain.yaml");
   text.replace(text.find("name: toy_chain"), 15, "name: \"..\"");
   text = text.substr(0, text.find("outputs:"));
   const fs::path named = scratch("graphs_named") / "named.yaml";
@@ -499,7 +495,7 @@ TEST(ResultsFolderSafety, OutputFileRefusesNamesAndLinksThatLeaveTheFolder) {
                                           " is a symbolic link; estgraph does not write through links in a results folder");
   EXPECT_EQ(refusal("figures"), "output file " + (folder / "figures").string() +
                                     " refused: it exists and is not a regular file");
-  EXPECT_EQ(read(parent / "victim.txt"), "precious");
+  EXPECT_EQ(read_file(parent / "victim.txt"), "precious");
 }
 
 // ---- campaign size and memory -------------------------------------------------------------------
@@ -551,7 +547,7 @@ TEST(ResultsFolderSafety, AHugeCampaignAllocatesLittleBeforeItsFirstRun) {
   EXPECT_TRUE(r.cancelled);
   EXPECT_EQ(r.runs_requested, fw::kMaxCampaignRuns);
   EXPECT_LE(r.metrics.size(), 1u);
-  const std::string resolved = read(r.output_directory / "resolved.yaml");
+  const std::string resolved = read_file(r.output_directory / "resolved.yaml");
   EXPECT_NE(resolved.find("run_seeds_listed: \"the first 1000 of 10000000; run r's seed is Random::derive(seed, r)\""),
             std::string::npos);
   fs::remove_all(out.parent_path());

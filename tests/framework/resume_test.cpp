@@ -25,6 +25,7 @@
 #include "estgraph/framework/experiment_runner.hpp"
 #include "estgraph/framework/run_journal.hpp"
 #include "estgraph/framework/yaml_difference.hpp"
+#include "../support/test_files.hpp"
 
 namespace fw = estgraph::framework;
 namespace fs = std::filesystem;
@@ -35,12 +36,7 @@ const fs::path kGraphs = ESTGRAPH_FRAMEWORK_GRAPHS;
 const fs::path kGood = fs::path(ESTGRAPH_TEST_PLUGIN_DIR) / "good";
 const fs::path kWork = fs::path(ESTGRAPH_TEST_WORK_DIR) / "resume";
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using estgraph::testing::read_file;
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
@@ -57,7 +53,7 @@ std::map<std::string, std::string> tree(const fs::path& root) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(root)) {
     const std::string name = e.path().lexically_relative(root).generic_string();
-    out[name] = e.is_directory() ? std::string("<folder>") : read(e.path());
+    out[name] = e.is_directory() ? std::string("<folder>") : read_file(e.path());
   }
   return out;
 }
@@ -108,7 +104,7 @@ int wait_for(pid_t pid) {
 Exit estgraph(const std::vector<std::string>& arguments, const fs::path& log) {
   Exit e;
   e.code = wait_for(spawn(arguments, log));
-  e.output = read(log);
+  e.output = read_file(log);
   return e;
 }
 
@@ -117,7 +113,7 @@ Exit estgraph(const std::vector<std::string>& arguments, const fs::path& log) {
 
 /// Journal lines that are whole (a torn last line has no end of line), without the header.
 int journaled(const fs::path& staging) {
-  const std::string text = read(staging / fw::kRunJournalName);
+  const std::string text = read_file(staging / fw::kRunJournalName);
   return std::max(0, static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1);
 }
 
@@ -153,7 +149,7 @@ Killed kill_at(const std::vector<std::string>& arguments, const fs::path& out, i
   while (journaled(staging) < at_least) {
     int status = 0;
     if (::waitpid(pid, &status, WNOHANG) == pid) {
-      ADD_FAILURE() << "the campaign ended before it could be killed:\n" << read(log);
+      ADD_FAILURE() << "the campaign ended before it could be killed:\n" << read_file(log);
       return {};
     }
     if (std::chrono::steady_clock::now() > deadline) {
@@ -171,7 +167,7 @@ Killed kill_at(const std::vector<std::string>& arguments, const fs::path& out, i
   k.staging = staging;
   k.journaled = journaled(staging);
   k.finished = finished_run_folders(staging);
-  k.output = read(log);
+  k.output = read_file(log);
   return k;
 }
 
@@ -228,7 +224,7 @@ void kill_and_resume(const std::string& name, const std::vector<std::string>& ca
       EXPECT_GE(resumed, before.journaled) << exit.output;
       EXPECT_LE(to_run, total - before.finished + threads) << exit.output;
       EXPECT_EQ(resumed + to_run, total) << exit.output;
-      const std::string timing = read(out / "timing.json");
+      const std::string timing = read_file(out / "timing.json");
       EXPECT_TRUE(std::regex_search(timing, std::regex("\"runs_resumed\": +" + std::to_string(resumed) + ",")))
           << timing;
     }
@@ -320,7 +316,7 @@ TEST(Resume, ATruncatedRunFileIsDetectedAndThatRunRecomputed) {
   ASSERT_EQ(reference_campaign(folder, "toy_chain.yaml", 12).code, 0);
   const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 12, 8);
   const fs::path file = staging / "runs" / "run-0003" / "kf.csv";
-  const std::string text = read(file);
+  const std::string text = read_file(file);
   ASSERT_GT(text.size(), 100u);
   fs::resize_file(file, 40);  // half-written, as after a power loss
   const Exit r = estgraph(resume(folder / "out"), folder / "resume.log");
@@ -344,7 +340,7 @@ TEST(Resume, ATornJournalLineCountsAsNotDone) {
   expect_identical_results(folder / "out", folder / "reference");
   // A line whose bytes changed fails its checksum: the runs from it on run again.
   const fs::path staging2 = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out2", 12, 6);
-  std::string text = read(staging2 / fw::kRunJournalName);
+  std::string text = read_file(staging2 / fw::kRunJournalName);
   const std::size_t third = text.find("\nR\t2\t");
   ASSERT_NE(third, std::string::npos);
   text[third + 20] ^= 1;
@@ -402,7 +398,7 @@ TEST(Resume, MissingOrForeignFoldersAreRefused) {
   EXPECT_EQ(r.code, 2);
   EXPECT_OUTPUT(r, "^error: --resume /\\S+/mine is not an estgraph results folder \\(no readable \\.estgraph-results "
                    "marker\\), and no killed or interrupted campaign of it was found beside it\n$");
-  EXPECT_EQ(read(folder / "mine" / "notes.txt"), "mine");
+  EXPECT_EQ(read_file(folder / "mine" / "notes.txt"), "mine");
   // A staging folder without what a campaign writes first.
   const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "broken", 4, 1);
   fs::remove(staging / "resolved.yaml");
@@ -429,7 +425,7 @@ TEST(Resume, AChangedGraphIsRefusedWithTheDifference) {
   const fs::path graph = folder / "chain.yaml";
   fs::copy_file(kGraphs / "toy_chain.yaml", graph);
   const fs::path staging = killed_campaign(graph, folder / "out", 10, 4);
-  std::string text = read(graph);
+  std::string text = read_file(graph);
   text.replace(text.find("q: 1.0"), 6, "q: 2.0");
   write(graph, text);
   const auto before = tree(staging);
@@ -453,7 +449,7 @@ TEST(Resume, AChangedPluginVersionIsRefusedWithTheDifference) {
   // installed now.
   const fs::path folder = scratch("changed_plugin");
   const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 10, 4);
-  std::string resolved = read(staging / "resolved.yaml");
+  std::string resolved = read_file(staging / "resolved.yaml");
   const std::string installed = "plugin: filter.toy_kalman\n    kind: filter\n    version: \"0.3.1\"";
   ASSERT_NE(resolved.find(installed), std::string::npos) << resolved;
   resolved.replace(resolved.find(installed), installed.size(),
@@ -577,7 +573,7 @@ TEST(RunJournal, RecordsRoundTripExactly) {
   EXPECT_EQ(b.plugin, failed.plugin);
   EXPECT_EQ(b.message, failed.message);
   // One line per record: no field's TAB or newline leaks into the file unescaped.
-  const std::string text = read(folder / fw::kRunJournalName);
+  const std::string text = read_file(folder / fw::kRunJournalName);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3);
   fw::sort_journal(folder / fw::kRunJournalName);
   EXPECT_EQ(fw::read_journal(folder / fw::kRunJournalName).records.front().job, 7);

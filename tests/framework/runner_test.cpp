@@ -15,6 +15,7 @@
 #include "estgraph/framework/results_folder.hpp"
 #include "estgraph/random.hpp"
 #include "estgraph/source.hpp"
+#include "../support/test_files.hpp"
 
 namespace fw = estgraph::framework;
 namespace fs = std::filesystem;
@@ -25,25 +26,20 @@ const fs::path kGraphs = ESTGRAPH_FRAMEWORK_GRAPHS;
 const fs::path kWork = ESTGRAPH_TEST_WORK_DIR;
 const fs::path kGood = fs::path(ESTGRAPH_TEST_PLUGIN_DIR) / "good";
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using estgraph::testing::read_file;
 
 /// Every file under `root`, relative path -> content.
 std::map<std::string, std::string> tree(const fs::path& root) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(root))
-    if (e.is_regular_file()) out[fs::relative(e.path(), root).string()] = read(e.path());
+    if (e.is_regular_file()) out[fs::relative(e.path(), root).string()] = read_file(e.path());
   return out;
 }
 
 fw::RunOptions options(const std::string& out, int threads) {
   // Each test starts from nothing (a folder left by an older estgraph has no marker and would
   // be refused); reruns into estgraph's own folders are tested in results_folder_safety_test.
-  for (const char* suffix : {"", ".failed", ".interrupted"}) fs::remove_all(kWork / (out + suffix));
+  estgraph::testing::remove_results_folders(kWork / out);
   fw::RunOptions o;
   o.output_directory = kWork / out;
   o.threads = threads;
@@ -108,22 +104,22 @@ TEST(Runner, EachNodeDrawsFromItsDocumentedSeed) {
 TEST(Runner, ResultsFolderHoldsGraphResolvedMetricsAndSummary) {
   const fw::ExperimentResult r = fw::run_experiment(kGraphs / "toy_chain.yaml", options("layout", 2));
   const fs::path out = kWork / "layout";
-  EXPECT_EQ(read(out / "graph.yaml"), read(kGraphs / "toy_chain.yaml"));
-  const std::string resolved = read(out / "resolved.yaml");
+  EXPECT_EQ(read_file(out / "graph.yaml"), read_file(kGraphs / "toy_chain.yaml"));
+  const std::string resolved = read_file(out / "resolved.yaml");
   EXPECT_NE(resolved.find("plugin: filter.toy_kalman"), std::string::npos) << resolved;
   EXPECT_NE(resolved.find("version: \"0.3.1\""), std::string::npos) << resolved;
   EXPECT_NE(resolved.find("covariance_update: \"joseph\""), std::string::npos) << resolved;  // a default
   EXPECT_NE(resolved.find("run_seeds: [" + std::to_string(estgraph::Random::derive(12345, 0))), std::string::npos);
   EXPECT_NE(resolved.find((fs::canonical(kGood) / "filter_toy_kalman.so").string()), std::string::npos);
-  const std::string csv = read(out / "metrics.csv");
+  const std::string csv = read_file(out / "metrics.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "run,csv.data.epochs,csv.data.mean_y,csv.kf.final_mean,csv.kf.log_likelihood,csv.kf.rmse");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
   EXPECT_TRUE(fs::exists(out / "runs" / "run-0019" / "metrics.json"));
   EXPECT_TRUE(fs::exists(out / "runs" / "run-0019" / "kf.csv"));
   EXPECT_TRUE(fs::exists(out / "campaign.txt"));  // the sink's summarize()
-  EXPECT_NE(read(out / "campaign.txt").find("runs 20"), std::string::npos);
-  const std::string summary = read(out / "summary.json");
+  EXPECT_NE(read_file(out / "campaign.txt").find("runs 20"), std::string::npos);
+  const std::string summary = read_file(out / "summary.json");
   EXPECT_NE(summary.find("\"csv.data.epochs\": {\"count\": 20, \"non_finite\": 0, \"mean\": 30, \"std\": 0, "
                          "\"min\": 30, \"max\": 30}"),
             std::string::npos)
@@ -186,7 +182,7 @@ TEST(Runner, SweepWritesAFolderPerValueWithCommonRandomNumbers) {
     EXPECT_TRUE(fs::exists(kWork / "sweep" / point / "metrics.csv")) << point;
     EXPECT_TRUE(fs::exists(kWork / "sweep" / point / "summary.json")) << point;
   }
-  const std::string csv = read(kWork / "sweep" / "metrics.csv");
+  const std::string csv = read_file(kWork / "sweep" / "metrics.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "sweep,model.q,run,csv.data.epochs,csv.data.mean_y,csv.kf.final_mean,csv.kf.log_likelihood,csv.kf.rmse");
   EXPECT_NE(csv.find("\n2,2.0,1,"), std::string::npos) << csv;
   EXPECT_EQ(r.labels[0], "model.q=0.5");
@@ -195,10 +191,10 @@ TEST(Runner, SweepWritesAFolderPerValueWithCommonRandomNumbers) {
   for (int run = 0; run < 3; ++run) {
     EXPECT_NE(r.metrics[run]->at("csv.kf.log_likelihood"), r.metrics[3 + run]->at("csv.kf.log_likelihood"));
     EXPECT_EQ(r.metrics[run]->at("csv.data.mean_y"), r.metrics[6 + run]->at("csv.data.mean_y"));
-    EXPECT_EQ(read(kWork / "sweep" / "sweep-00" / "runs" / fw::run_folder_name(run, 3) / "data.csv"),
-              read(kWork / "sweep" / "sweep-02" / "runs" / fw::run_folder_name(run, 3) / "data.csv"));
+    EXPECT_EQ(read_file(kWork / "sweep" / "sweep-00" / "runs" / fw::run_folder_name(run, 3) / "data.csv"),
+              read_file(kWork / "sweep" / "sweep-02" / "runs" / fw::run_folder_name(run, 3) / "data.csv"));
   }
-  const std::string summary = read(kWork / "sweep" / "summary.json");
+  const std::string summary = read_file(kWork / "sweep" / "summary.json");
   EXPECT_NE(summary.find("\"label\": \"model.q=1.0\", \"folder\": \"sweep-01\""), std::string::npos) << summary;
 }
 
@@ -210,7 +206,7 @@ TEST(Runner, OverridesApplyAndAreRecorded) {
   const fw::ExperimentResult r = fw::run_experiment(kGraphs / "toy_chain.yaml", o);
   EXPECT_EQ(r.runs_completed, 2);
   EXPECT_EQ(r.metrics[0]->at("csv.data.epochs"), 12.0);
-  const std::string resolved = read(kWork / "overrides" / "resolved.yaml");
+  const std::string resolved = read_file(kWork / "overrides" / "resolved.yaml");
   EXPECT_NE(resolved.find("seed: 77"), std::string::npos);
   EXPECT_NE(resolved.find("\"kf.covariance_update=standard\""), std::string::npos) << resolved;
   EXPECT_NE(resolved.find("covariance_update: \"standard\""), std::string::npos) << resolved;
@@ -273,22 +269,22 @@ TEST(Runner, AFailedRunIsRecordedAndTheOthersGoOn) {
     ASSERT_EQ(r.metrics.size(), 6u);
     EXPECT_FALSE(r.metrics[3]);
     for (int run : {0, 1, 2, 4, 5}) EXPECT_TRUE(r.metrics[static_cast<std::size_t>(run)]) << run;
-    EXPECT_EQ(read(out / "failed_runs.csv"), "run,seed,node,plugin,message\n3," + std::to_string(f.seed) +
+    EXPECT_EQ(read_file(out / "failed_runs.csv"), "run,seed,node,plugin,message\n3," + std::to_string(f.seed) +
                                                  ",kf,filter.throwing 6.6.6,\"" + message + "\"\n");  // quoted: it holds commas
-    EXPECT_EQ(read(out / "runs" / "run-0003" / "error.txt"),
+    EXPECT_EQ(read_file(out / "runs" / "run-0003" / "error.txt"),
               "status: failed\nrun: 3\nseed: " + std::to_string(f.seed) +
                   "\nnode: kf\nplugin: filter.throwing 6.6.6\nmessage: " + message + "\n");
     EXPECT_FALSE(fs::exists(out / "runs" / "run-0003" / "metrics.json"));
     // Tables and summaries hold the 5 completed runs only; the sink's summary too.
-    const std::string csv = read(out / "metrics.csv");
+    const std::string csv = read_file(out / "metrics.csv");
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6) << csv;
     EXPECT_EQ(csv.find("\n3,"), std::string::npos) << csv;
-    const std::string summary = read(out / "summary.json");
+    const std::string summary = read_file(out / "summary.json");
     EXPECT_NE(summary.find("\"runs_completed\": 5,\n  \"runs_failed\": 1,\n  \"failed_runs\": [\n    {\"run\": 3, "),
               std::string::npos)
         << summary;
     EXPECT_NE(summary.find("\"count\": 5,"), std::string::npos) << summary;
-    EXPECT_EQ(read(out / "campaign.txt").substr(0, 8), "runs 5\n0") << read(out / "campaign.txt");
+    EXPECT_EQ(read_file(out / "campaign.txt").substr(0, 8), "runs 5\n0") << read_file(out / "campaign.txt");
     auto files = tree(out);
     files.erase("timing.json");
     if (first.empty()) first = files;
@@ -337,13 +333,13 @@ TEST(Runner, IsolatedCampaignSurvivesACrashAndItsHealthyRunsEqualACleanCampaign)
     EXPECT_EQ(tree(kWork / "faulty_isolated" / folder), tree(kWork / "faulty_clean" / folder)) << run;
   }
   // metrics.csv: the clean campaign's rows without the three faulty runs, byte for byte.
-  std::istringstream clean_rows(read(kWork / "faulty_clean" / "metrics.csv"));
+  std::istringstream clean_rows(read_file(kWork / "faulty_clean" / "metrics.csv"));
   std::string expected, line;
   while (std::getline(clean_rows, line))
     if (line.rfind("17,", 0) != 0 && line.rfind("60,", 0) != 0 && line.rfind("123,", 0) != 0) expected += line + "\n";
-  EXPECT_EQ(read(kWork / "faulty_isolated" / "metrics.csv"), expected);
+  EXPECT_EQ(read_file(kWork / "faulty_isolated" / "metrics.csv"), expected);
   // summary.json: the statistics of the clean campaign's 197 healthy runs.
-  const std::string summary = read(kWork / "faulty_isolated" / "summary.json");
+  const std::string summary = read_file(kWork / "faulty_isolated" / "summary.json");
   for (const auto& [name, s] : fw::metric_statistics(healthy)) {
     ASSERT_EQ(s.count, 197) << name;
     const std::string entry = "\"" + name + "\": {\"count\": 197, \"non_finite\": 0, \"mean\": " +
@@ -353,8 +349,8 @@ TEST(Runner, IsolatedCampaignSurvivesACrashAndItsHealthyRunsEqualACleanCampaign)
     EXPECT_NE(summary.find(entry), std::string::npos) << entry << "\n" << summary;
   }
   EXPECT_NE(summary.find("\"runs_failed\": 3,"), std::string::npos);
-  EXPECT_EQ(read(kWork / "faulty_isolated" / "campaign.txt").substr(0, 9), "runs 197\n");
-  EXPECT_NE(read(kWork / "faulty_isolated" / "runs" / "run-0060" / "error.txt")
+  EXPECT_EQ(read_file(kWork / "faulty_isolated" / "campaign.txt").substr(0, 9), "runs 197\n");
+  EXPECT_NE(read_file(kWork / "faulty_isolated" / "runs" / "run-0060" / "error.txt")
                 .find("\nnode: kf\nplugin: filter.throwing 6.6.6\nmessage: run 60, node 'kf' (filter.throwing "
                       "6.6.6): worker process killed by signal 11 (SIGSEGV)\n"),
             std::string::npos);
@@ -422,7 +418,7 @@ TEST(Runner, CancelledCampaignStopsAndSaysSo) {
   // An interrupted campaign does not take the results folder's place.
   EXPECT_EQ(r.output_directory, kWork / "cancelled.interrupted");
   EXPECT_FALSE(fs::exists(kWork / "cancelled"));
-  EXPECT_NE(read(kWork / "cancelled.interrupted" / "summary.json").find("\"cancelled\": true"), std::string::npos);
+  EXPECT_NE(read_file(kWork / "cancelled.interrupted" / "summary.json").find("\"cancelled\": true"), std::string::npos);
 }
 
 TEST(Runner, InvalidGraphsThrowGraphErrorWithEveryDiagnostic) {
