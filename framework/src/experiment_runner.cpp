@@ -25,6 +25,7 @@
 #include "estgraph/version.hpp"
 #include "estgraph/framework/campaign_distribution.hpp"
 #include "estgraph/framework/plugin_message.hpp"
+#include "estgraph/framework/first_touch_ahead.hpp"
 #include "estgraph/framework/isolated_run.hpp"
 #include "estgraph/framework/mpi_launch.hpp"
 #include "estgraph/framework/run_journal.hpp"
@@ -1343,6 +1344,10 @@ void Campaign::execute(ExperimentResult& result) {
         if (!go_on) break;
       }
     };
+    // Runs in flight leave a core idle (a single run, or fewer threads than CPUs): it takes the
+    // first touch of the results' large blocks off the computing threads (first_touch_ahead.hpp).
+    std::optional<FirstTouchAhead> first_touch;
+    if (FirstTouchAhead::worthwhile(threads_)) first_touch.emplace();
     run_on_threads(threads_, worker);
   }
   if (serving.joinable()) serving.join();  // every other rank has stopped: the staging folder is ours alone

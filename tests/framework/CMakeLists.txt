@@ -106,3 +106,5 @@ endforeach()
 estgraph_framework_test(test_epoch_array epoch_array_test.cpp)
 # The host's heap policy (huge pages, no trimming), in process.
 estgraph_framework_test(test_run_heap run_heap_test.cpp)
+# First touch of large result blocks on an idle core (MADV_POPULATE_WRITE), in process.
+estgraph_framework_test(test_first_touch_ahead first_touch_ahead_test.cpp)

@@ -18,9 +18,12 @@ namespace {
 // blocks come from malloc as usual.
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 std::atomic<bool> g_from_advised_heap{false};
+std::atomic<EpochBlockFirstTouch> g_first_touch{nullptr};
 }  // namespace
 
 void set_epoch_blocks_from_advised_heap(bool advised) noexcept { g_from_advised_heap.store(advised); }
+
+void set_epoch_block_first_touch(EpochBlockFirstTouch first_touch) noexcept { g_first_touch.store(first_touch); }
 
 double* allocate_epoch_block(std::size_t count) {
   if (count == 0) return nullptr;
@@ -35,6 +38,9 @@ double* allocate_epoch_block(std::size_t count) {
   } else {
     block = std::malloc(bytes);
     if (block == nullptr) throw std::bad_alloc();
+  }
+  if (bytes >= kHugePage) {
+    if (const EpochBlockFirstTouch first_touch = g_first_touch.load(std::memory_order_acquire)) first_touch(block, bytes);
   }
   return static_cast<double*>(block);
 }

@@ -33,6 +33,11 @@ void free_epoch_block(double* block) noexcept;
 /// blocks then come from malloc unaligned, contiguous with the rest of the heap (2 MiB
 /// alignment would leave resident gaps of up to 2 MiB beside every large block).
 void set_epoch_blocks_from_advised_heap(bool advised) noexcept;
+/// Set by the host while it has an idle core (framework/first_touch_ahead.hpp): called with
+/// every newly allocated block of at least 2 MiB, so that another thread first touches it while
+/// the caller starts filling it. Null (the default): nothing is called.
+using EpochBlockFirstTouch = void (*)(void* block, std::size_t bytes) noexcept;
+void set_epoch_block_first_touch(EpochBlockFirstTouch first_touch) noexcept;
 }  // namespace detail
 
 template <class Plain>  // Eigen::VectorXd or Eigen::MatrixXd
