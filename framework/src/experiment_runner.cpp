@@ -36,6 +36,7 @@
 #include "estgraph/framework/run_heap.hpp"
 #include "estgraph/framework/run_reporter.hpp"
 #include "estgraph/framework/staged_results_folder.hpp"
+#include "estgraph/framework/usable_cpus.hpp"
 #include "estgraph/framework/yaml_writer.hpp"
 
 namespace estgraph::framework {
@@ -204,6 +205,10 @@ class Campaign {
     if (threads < 0) throw ConfigError("--threads: expected an integer >= 0 (0 = all cores), got " + std::to_string(threads));
     if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     threads_ = std::max(1, std::min(threads, jobs_));
+    // The cores the runs in flight leave idle go to their node calls (RunContext::threads):
+    // a single run on 4 cores may read its file on 4. MPI ranks are placed one per core by the
+    // launcher.
+    call_threads_ = std::max(1, std::min(threads, usable_cpus()) / threads_);
     output_ = options.output_directory.empty() ? fs::path(graph.graph.output_directory) : options.output_directory;
     check_isolation_options();
     check_distribution_options();
@@ -301,6 +306,7 @@ class Campaign {
   CampaignDistribution* const distribution_ = options_.distribution;
   ExperimentMode mode_ = ExperimentMode::Single;
   int runs_ = 1, points_ = 1, jobs_ = 1, threads_ = 1;
+  int call_threads_ = 1;  // RunContext::threads of every node call
   std::uint64_t master_seed_ = 0;
   fs::path output_;  // as asked for
   fs::path root_;    // where this campaign writes: beside output_ until it completes
@@ -411,6 +417,7 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics, std::ve
     c.reporter = &reporter;
     c.cancel = options_.cancel;
     c.output_directory = run_directory;
+    c.threads = distribution_ != nullptr ? 1 : call_threads_;
     return c;
   };
   auto params = [&](int node) -> const Parameters& { return g_.parameters_at(node, point); };
@@ -1347,7 +1354,7 @@ void Campaign::execute(ExperimentResult& result) {
     // Runs in flight leave a core idle (a single run, or fewer threads than CPUs): it takes the
     // first touch of the results' large blocks off the computing threads (first_touch_ahead.hpp).
     std::optional<FirstTouchAhead> first_touch;
-    if (FirstTouchAhead::worthwhile(threads_)) first_touch.emplace();
+    if (call_threads_ > 1 && distribution_ == nullptr && FirstTouchAhead::available()) first_touch.emplace();
     run_on_threads(threads_, worker);
   }
   if (serving.joinable()) serving.join();  // every other rank has stopped: the staging folder is ours alone

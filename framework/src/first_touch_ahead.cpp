@@ -9,7 +9,6 @@
 #include "estgraph/framework/run_heap.hpp"
 
 #if defined(__linux__)
-#include <sched.h>
 #include <sys/mman.h>
 #include <unistd.h>
 #endif
@@ -38,22 +37,14 @@ bool kernel_populates() {
   }();
   return populates;
 }
-
-int usable_cpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
-  return CPU_COUNT(&set);
-}
 #endif
 
 }  // namespace
 
-bool FirstTouchAhead::worthwhile(int busy_threads) {
+bool FirstTouchAhead::available() {
 #if defined(__linux__) && defined(MADV_POPULATE_WRITE)
-  return run_heap_state().adopted && usable_cpus() > busy_threads && kernel_populates();
+  return run_heap_state().adopted && kernel_populates();
 #else
-  (void)busy_threads;
   return false;
 #endif
 }

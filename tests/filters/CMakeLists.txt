@@ -20,7 +20,7 @@ add_library(filter_test_support STATIC ${FILTER_TEST_PLUGIN_SOURCES})
 target_link_libraries(filter_test_support PUBLIC estgraph_estimation estgraph_fast_float)
 
 foreach(name test_sigma_points test_linear_agreement test_range_bearing test_filter_errors test_filter_allocations test_nonstationary_growth
-    test_csv_measurements test_csv_streaming test_csv_number test_csv_side_data test_monte_carlo_consistency test_small_kernels)
+    test_csv_measurements test_csv_streaming test_csv_parallel_read test_csv_number test_csv_side_data test_monte_carlo_consistency test_small_kernels)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE filter_test_support GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE

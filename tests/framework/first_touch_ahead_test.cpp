@@ -39,7 +39,7 @@ long write_all(estgraph::EpochMatrices& array) {
 std::string unavailable() {
   fw::adopt_run_heap_policy(false);
   if (!fw::run_heap_state().adopted) return "the heap policy is off (sanitizer build or another allocator)";
-  if (!fw::FirstTouchAhead::worthwhile(1)) return "one CPU, or a kernel without MADV_POPULATE_WRITE (Linux < 5.14)";
+  if (!fw::FirstTouchAhead::available()) return "a kernel without MADV_POPULATE_WRITE (Linux < 5.14)";
   return {};
 }
 

@@ -13,6 +13,8 @@
 #include <set>
 #include <sstream>
 #include <string_view>
+#include <thread>
+#include <exception>
 
 #include "estgraph/error.hpp"
 #include "estgraph/input_file.hpp"
@@ -87,14 +89,33 @@ class CsvFile {
  public:
   /// Reads up to the header line (Plugin::check_inputs reads no data row). `count_rows`: count
   /// the lines of the file first, for data_row_bound().
-  CsvFile(std::string path, char delimiter, std::size_t chunk_bytes, bool count_rows)
+  /// `parts` > 1: also find split points for reading the file in that many parts.
+  CsvFile(std::string path, char delimiter, std::size_t chunk_bytes, bool count_rows, int parts = 1)
       : lines_(std::move(path), chunk_bytes), delimiter_(delimiter) {
-    if (count_rows) line_count_ = lines_.count_lines();
+    if (count_rows) line_count_ = lines_.count_lines(parts);
     std::string_view line;
     while (!have_header_ && lines_.next(line)) take_header(line);
     if (!have_header_) throw DataError(path_() + ": the file has no header line (column names)");
     cells_.reserve(names_.size() + 1);
   }
+
+  /// The rows of `whole` from byte `begin` (a split point, after `lines_before` lines) up to
+  /// byte `end`: its header, its own reader.
+  CsvFile(const CsvFile& whole, std::uintmax_t begin, std::uintmax_t end, int lines_before)
+      : lines_(whole.path_(), whole.lines_.chunk_bytes(), begin, end, lines_before),
+        delimiter_(whole.delimiter_),
+        have_header_(true),
+        header_line_(whole.header_line_),
+        names_(whole.names_),
+        index_(whole.index_) {
+    cells_.reserve(names_.size() + 1);
+  }
+
+  const std::vector<CsvLineReader::SplitPoint>& split_points() const { return lines_.split_points(); }
+  /// Rows end at byte `end` (a split point): the rest is read by other parts.
+  void stop_at(std::uintmax_t end) { lines_.stop_at(end); }
+  /// Lines of the file, when counted.
+  std::size_t line_count() const { return line_count_; }
 
   std::string where(int line, int column) const {
     return path_() + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
@@ -328,11 +349,11 @@ void CsvMeasurementsSource::check_inputs() const {
   }
 }
 
-DataSetPtr CsvMeasurementsSource::generate(const RunContext&) {
+DataSetPtr CsvMeasurementsSource::generate(const RunContext& context) {
   // The host shares this object between the runs of a campaign (same_data_every_run()),
   // possibly on several threads: the file is read by the first call.
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!cached_) cached_ = read();
+  if (!cached_) cached_ = read(context.threads);
   return cached_;
 }
 
@@ -351,8 +372,34 @@ struct IdCell {
 
 }  // namespace
 
-DataSetPtr CsvMeasurementsSource::read() const {
-  CsvFile file(path_, delimiter_, chunk_bytes_, /*count_rows=*/true);
+namespace {
+
+/// The rows of one part of a file: the whole file, or the byte range from one split point to
+/// the next (parts after the first continue the epochs: none of their rows is the prior epoch).
+struct CsvRows {
+  std::vector<MeasurementEpoch> epochs;
+  Eigen::MatrixXd truth;  // truth columns x capacity; the first `groups` columns are this part's
+  std::size_t groups = 0;  // epochs begun: rows (wide) or runs of equal times (long), prior included
+  double initial_time = 0.0;  // the prior epoch's time, if the part holds it
+  double first_time = 0.0, last_time = 0.0;  // of its first and last epoch
+};
+
+/// Parts a file of `bytes` is read in on `threads` threads: one per thread, of at least
+/// kMinPartBytes each (a thread costs ~50 µs to start; a smaller file is read faster on one).
+constexpr std::uintmax_t kMinPartBytes = std::uintmax_t{1} << 20;
+
+}  // namespace
+
+DataSetPtr CsvMeasurementsSource::read(int threads) const {
+  const bool wide = layout_ == "wide";
+  std::error_code size_error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path_, size_error);
+  // Only the wide layout is split: an epoch of the long layout spans rows, which a split
+  // point could cut.
+  const int parts_wanted = wide && threads > 1 && !size_error
+                               ? static_cast<int>(std::min<std::uintmax_t>(static_cast<std::uintmax_t>(threads), bytes / kMinPartBytes))
+                               : 1;
+  CsvFile file(path_, delimiter_, chunk_bytes_, /*count_rows=*/true, std::max(parts_wanted, 1));
   const int time_index = file.column(time_column_, "time_column");
   std::vector<int> truth_index;
   for (const auto& name : truth_columns_) truth_index.push_back(file.column(name, "truth_columns"));
@@ -362,16 +409,6 @@ DataSetPtr CsvMeasurementsSource::read() const {
   data->time_scale = time_scale_;
   data->attributes["path"] = Value::string(path_);
   data->attributes["layout"] = Value::string(layout_);
-
-  const bool wide = layout_ == "wide";
-  // The data set is sized once from the line count, an upper bound of the epochs (exact for a
-  // wide file without comments): growing it by doubling would copy it and page it in again.
-  // Memory reserved beyond the epochs is never touched, so it takes no pages.
-  const std::size_t row_bound = file.data_row_bound();
-  data->epochs.reserve(row_bound);
-  Eigen::MatrixXd truth;
-  if (!truth_index.empty())
-    truth.resize(static_cast<Eigen::Index>(truth_index.size()), static_cast<Eigen::Index>(std::max<std::size_t>(row_bound, 1)));
 
   // Column roles (looked up at the first data row: a file without data rows is reported as such).
   bool have_roles = false;
@@ -403,122 +440,213 @@ DataSetPtr CsvMeasurementsSource::read() const {
     have_roles = true;
   };
 
-  double previous_time = has_initial_time_ ? initial_time_ : -INFINITY;
-  int previous_line = 0;
-  std::size_t groups = 0;  // epochs begun: one row each (wide) or consecutive equal times (long)
+  // The rows of one part into `rows`, whose epochs and truth are sized from the part's line
+  // count (`row_bound`, an upper bound of its epochs, exact for a wide file without comments):
+  // growing them by doubling would copy them and page them in again. Memory reserved beyond
+  // the epochs is never touched, so it takes no pages.
+  const auto read_rows = [&](CsvFile& part, bool continuation, std::size_t row_bound, CsvRows& rows) {
+    rows.epochs.reserve(row_bound);
+    if (!truth_index.empty() && rows.truth.cols() < static_cast<Eigen::Index>(std::max<std::size_t>(row_bound, 1)))
+      rows.truth.resize(static_cast<Eigen::Index>(truth_index.size()), static_cast<Eigen::Index>(std::max<std::size_t>(row_bound, 1)));
+    // Epoch numbers within the part: a continuing part's first row is a measurement epoch.
+    const bool prior_in_file = !continuation && !has_initial_time_;
+    double previous_time = continuation ? -INFINITY : (has_initial_time_ ? initial_time_ : -INFINITY);
+    int previous_line = 0;
+    std::size_t& groups = rows.groups;
 
-  // The epoch being read, reused from epoch to epoch.
-  double time = 0.0;
-  std::vector<double> y;
-  std::vector<int> epoch_ids;
-  std::vector<double> auxiliary;  // row-major, auxiliary_index.size() per measurement
-  std::vector<IdCell> id_cells;   // of a long epoch, to find repeated ids
-  std::vector<std::pair<int, std::size_t>> by_id;  // (id, order) of id_cells, sorted
-  int first_measurement_line = 0, first_measurement_column = 0;
-  std::string first_measurement_name;
+    // The epoch being read, reused from epoch to epoch.
+    double time = 0.0;
+    std::vector<double> y;
+    std::vector<int> epoch_ids;
+    std::vector<double> auxiliary;  // row-major, auxiliary_index.size() per measurement
+    std::vector<IdCell> id_cells;   // of a long epoch, to find repeated ids
+    std::vector<std::pair<int, std::size_t>> by_id;  // (id, order) of id_cells, sorted
+    int first_measurement_line = 0, first_measurement_column = 0;
+    int first_measurement_index = -1;  // the column of the epoch's first measurement
 
-  const auto finish_epoch = [&] {
-    if (id_cells.size() > 1) {
-      // A repeated id is reported at its second row; of several, the one first in the file.
-      by_id.clear();
-      for (const IdCell& cell : id_cells) by_id.emplace_back(cell.id, cell.order);
-      std::sort(by_id.begin(), by_id.end());
-      std::size_t repeated = id_cells.size();
-      for (size_t k = 1; k < by_id.size(); ++k)
-        if (by_id[k].first == by_id[k - 1].first) repeated = std::min(repeated, by_id[k].second);
-      if (repeated < id_cells.size()) {
-        const IdCell& cell = id_cells[repeated];
-        throw DataError(file.where(cell.line, cell.column) + "id " + printable_text(cell.text) +
-                        " appears twice in the epoch at time " + format(time));
+    const auto finish_epoch = [&] {
+      if (id_cells.size() > 1) {
+        // A repeated id is reported at its second row; of several, the one first in the file.
+        by_id.clear();
+        for (const IdCell& cell : id_cells) by_id.emplace_back(cell.id, cell.order);
+        std::sort(by_id.begin(), by_id.end());
+        std::size_t repeated = id_cells.size();
+        for (size_t k = 1; k < by_id.size(); ++k)
+          if (by_id[k].first == by_id[k - 1].first) repeated = std::min(repeated, by_id[k].second);
+        if (repeated < id_cells.size()) {
+          const IdCell& cell = id_cells[repeated];
+          throw DataError(part.where(cell.line, cell.column) + "id " + printable_text(cell.text) +
+                          " appears twice in the epoch at time " + format(time));
+        }
+      }
+      if (prior_in_file && groups == 1) {  // the prior epoch t_0
+        if (!y.empty())
+          throw DataError(part.where(first_measurement_line, first_measurement_column) +
+                          "the first epoch (time " + format(time) +
+                          ") is epoch 0, the prior time t_0, and cannot carry measurements (found "
+                          "'" + (wide ? part.names()[static_cast<size_t>(first_measurement_index)] : value_column_) +
+                          "'); leave its measurement cells empty, or set initial_time to make it epoch 1");
+        rows.initial_time = time;
+        return;
+      }
+      MeasurementEpoch& epoch = rows.epochs.emplace_back();
+      epoch.time = time;
+      epoch.y = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
+      epoch.ids = epoch_ids;
+      epoch.auxiliary = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          auxiliary.data(), static_cast<Eigen::Index>(y.size()), static_cast<Eigen::Index>(auxiliary_index.size()));
+    };
+
+    while (part.next_row()) {
+      const double row_time = part.number(time_index, false);
+      if (!have_roles) look_up_roles();
+      if (wide || groups == 0 || row_time != time) {
+        if (groups > 0) finish_epoch();
+        if (!(row_time > previous_time)) {
+          throw DataError(part.where(part.line(), part.column_of(time_index)) + "time " + format(row_time) +
+                          " does not increase (" +
+                          (previous_line > 0 ? "previous epoch at line " + std::to_string(previous_line) +
+                                                   " has " + format(previous_time)
+                                             : "initial_time is " + format(previous_time)) +
+                          "); epochs must be in increasing time order");
+        }
+        if (groups == 0) rows.first_time = row_time;
+        previous_time = row_time;
+        previous_line = part.line();
+        time = row_time;
+        const size_t column = groups;  // of the part's truth (truth and initial_time exclude each other)
+        ++groups;
+        if (!truth_index.empty()) {
+          if (static_cast<Eigen::Index>(column) >= rows.truth.cols())  // only if the file grew since it was counted
+            rows.truth.conservativeResize(Eigen::NoChange, 2 * rows.truth.cols());
+          for (size_t i = 0; i < truth_index.size(); ++i)
+            rows.truth(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(column)) = part.number(truth_index[i], false);
+        }
+        y.clear();
+        epoch_ids.clear();
+        auxiliary.clear();
+        id_cells.clear();
+      }
+
+      // Measurements of this row.
+      if (wide) {
+        for (size_t k = 0; k < measurement_index.size(); ++k) {
+          const double value = part.number(measurement_index[k], true);
+          if (std::isnan(value)) continue;
+          if (y.empty()) {
+            first_measurement_line = part.line();
+            first_measurement_column = part.column_of(measurement_index[k]);
+            first_measurement_index = measurement_index[k];
+          }
+          y.push_back(value);
+          epoch_ids.push_back(ids[k]);
+        }
+      } else {
+        const double value = part.number(value_index, true);
+        if (std::isnan(value)) continue;
+        const double id = part.number(id_index, false);
+        if (id != std::floor(id) || id < 0 || id > 1e9)
+          throw DataError(part.where(part.line(), part.column_of(id_index)) + "id '" +
+                          printable_text(std::string(part.text(id_index))) + "' is not a non-negative integer");
+        if (y.empty()) {
+          first_measurement_line = part.line();
+          first_measurement_column = part.column_of(value_index);
+        }
+        id_cells.push_back({static_cast<int>(id), y.size(), part.line(), part.column_of(id_index), std::string(part.text(id_index))});
+        y.push_back(value);
+        epoch_ids.push_back(static_cast<int>(id));
+        for (int a : auxiliary_index) auxiliary.push_back(part.number(a, false));
       }
     }
-    const size_t column = has_initial_time_ ? groups : groups - 1;  // epoch index in 0..T
-    if (column == 0) {  // the prior epoch t_0
-      if (!y.empty())
-        throw DataError(file.where(first_measurement_line, first_measurement_column) +
-                        "the first epoch (time " + format(time) +
-                        ") is epoch 0, the prior time t_0, and cannot carry measurements (found "
-                        "'" + first_measurement_name + "'); leave its measurement cells empty, or "
-                        "set initial_time to make it epoch 1");
-      data->initial_time = time;
-      return;
+    if (groups == 0) {
+      if (continuation) return;  // a part of comments only
+      throw DataError(part.where(part.header_line(), 1) + "the file has a header but no data rows");
     }
-    MeasurementEpoch& epoch = data->epochs.emplace_back();
-    epoch.time = time;
-    epoch.y = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
-    epoch.ids = epoch_ids;
-    epoch.auxiliary = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        auxiliary.data(), static_cast<Eigen::Index>(y.size()), static_cast<Eigen::Index>(auxiliary_index.size()));
+    finish_epoch();
+    rows.last_time = time;
   };
 
-  while (file.next_row()) {
-    const double row_time = file.number(time_index, false);
-    if (!have_roles) look_up_roles();
-    if (wide || groups == 0 || row_time != time) {
-      if (groups > 0) finish_epoch();
-      if (!(row_time > previous_time)) {
-        throw DataError(file.where(file.line(), file.column_of(time_index)) + "time " + format(row_time) +
-                        " does not increase (" +
-                        (previous_line > 0 ? "previous epoch at line " + std::to_string(previous_line) +
-                                                 " has " + format(previous_time)
-                                           : "initial_time is " + format(previous_time)) +
-                        "); epochs must be in increasing time order");
-      }
-      previous_time = row_time;
-      previous_line = file.line();
-      time = row_time;
-      const size_t column = has_initial_time_ ? groups + 1 : groups;  // epoch index in 0..T
-      ++groups;
-      if (!truth_index.empty()) {
-        if (static_cast<Eigen::Index>(column) >= truth.cols())  // only if the file grew since it was counted
-          truth.conservativeResize(Eigen::NoChange, 2 * truth.cols());
-        for (size_t i = 0; i < truth_index.size(); ++i)
-          truth(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(column)) = file.number(truth_index[i], false);
-      }
-      y.clear();
-      epoch_ids.clear();
-      auxiliary.clear();
-      id_cells.clear();
-    }
-
-    // Measurements of this row.
-    if (wide) {
-      for (size_t k = 0; k < measurement_index.size(); ++k) {
-        const double value = file.number(measurement_index[k], true);
-        if (std::isnan(value)) continue;
-        if (y.empty()) {
-          first_measurement_line = file.line();
-          first_measurement_column = file.column_of(measurement_index[k]);
-          first_measurement_name = file.names()[static_cast<size_t>(measurement_index[k])];
-        }
-        y.push_back(value);
-        epoch_ids.push_back(ids[k]);
-      }
-    } else {
-      const double value = file.number(value_index, true);
-      if (std::isnan(value)) continue;
-      const double id = file.number(id_index, false);
-      if (id != std::floor(id) || id < 0 || id > 1e9)
-        throw DataError(file.where(file.line(), file.column_of(id_index)) + "id '" +
-                        printable_text(std::string(file.text(id_index))) + "' is not a non-negative integer");
-      if (y.empty()) {
-        first_measurement_line = file.line();
-        first_measurement_column = file.column_of(value_index);
-        first_measurement_name = value_column_;
-      }
-      id_cells.push_back({static_cast<int>(id), y.size(), file.line(), file.column_of(id_index), std::string(file.text(id_index))});
-      y.push_back(value);
-      epoch_ids.push_back(static_cast<int>(id));
-      for (int a : auxiliary_index) auxiliary.push_back(file.number(a, false));
+  std::vector<CsvRows> parts(1);
+  bool in_parts = false;
+  const std::vector<CsvLineReader::SplitPoint>& splits = file.split_points();
+  if (parts_wanted > 1 && !splits.empty() && splits.front().lines_before >= file.header_line() &&
+      file.line_count() * file.names().size() <= kMaxCsvCells) {
+    // Every part knows the roles before its first row. A missing column is left to the
+    // sequential read below, which reports it where it always has (at the first data row).
+    try {
+      look_up_roles();
+      in_parts = true;
+    } catch (const Error&) {
+      in_parts = false;
     }
   }
-  if (groups == 0) throw DataError(file.where(file.header_line(), 1) + "the file has a header but no data rows");
-  finish_epoch();
+  if (in_parts) {
+    parts.resize(splits.size() + 1);
+    std::vector<std::exception_ptr> failures(parts.size());
+    const auto lines_before = [&](std::size_t k) {  // of part k
+      return k == 0 ? static_cast<std::size_t>(file.header_line()) : static_cast<std::size_t>(splits[k - 1].lines_before);
+    };
+    const auto row_bound = [&](std::size_t k) {
+      const std::size_t end = k < splits.size() ? static_cast<std::size_t>(splits[k].lines_before) : file.line_count();
+      return end > lines_before(k) ? end - lines_before(k) : 0;
+    };
+    file.stop_at(splits.front().offset);
+    // The first part holds the whole data set in the end: sized for all of it.
+    parts[0].epochs.reserve(file.data_row_bound());
+    if (!truth_index.empty())
+      parts[0].truth.resize(static_cast<Eigen::Index>(truth_index.size()), static_cast<Eigen::Index>(std::max<std::size_t>(file.data_row_bound(), 1)));
+    std::vector<std::thread> helpers;
+    for (std::size_t k = 1; k < parts.size(); ++k) {
+      helpers.emplace_back([&, k] {
+        try {
+          const std::uintmax_t end = k < splits.size() ? splits[k].offset : UINTMAX_MAX;
+          CsvFile part(file, splits[k - 1].offset, end, static_cast<int>(lines_before(k)));
+          read_rows(part, /*continuation=*/true, row_bound(k), parts[k]);
+        } catch (...) {
+          failures[k] = std::current_exception();
+        }
+      });
+    }
+    try {
+      read_rows(file, /*continuation=*/false, row_bound(0), parts[0]);
+    } catch (...) {
+      failures[0] = std::current_exception();
+    }
+    for (std::thread& helper : helpers) helper.join();
+    // The parts agree with one read in order only if none failed and the times increase
+    // across their boundaries; otherwise the sequential read finds the first error in file
+    // order and words it as always.
+    bool agree = std::all_of(failures.begin(), failures.end(), [](const std::exception_ptr& e) { return !e; });
+    double last_time = parts[0].last_time;
+    for (std::size_t k = 1; agree && k < parts.size(); ++k) {
+      if (parts[k].groups == 0) continue;
+      agree = parts[k].first_time > last_time;
+      last_time = parts[k].last_time;
+    }
+    if (!agree) return read(1);
+    last_read_parts_.store(static_cast<int>(parts.size()));
+  } else {
+    last_read_parts_.store(1);
+    read_rows(file, /*continuation=*/false, file.data_row_bound(), parts[0]);
+  }
 
-  if (has_initial_time_) data->initial_time = initial_time_;
+  // The parts in order: their epochs moved (Eigen blocks change hands, no values are copied),
+  // their truth columns appended.
+  data->epochs = std::move(parts[0].epochs);
+  data->initial_time = has_initial_time_ ? initial_time_ : parts[0].initial_time;
+  for (std::size_t k = 1; k < parts.size(); ++k)
+    data->epochs.insert(data->epochs.end(), std::make_move_iterator(parts[k].epochs.begin()),
+                        std::make_move_iterator(parts[k].epochs.end()));
   if (!truth_index.empty()) {
+    Eigen::MatrixXd truth = std::move(parts[0].truth);
     const Eigen::Index columns = static_cast<Eigen::Index>(data->epochs.size() + 1);
+    Eigen::Index filled = static_cast<Eigen::Index>(parts[0].groups);
     if (truth.cols() != columns) truth.conservativeResize(Eigen::NoChange, columns);
+    for (std::size_t k = 1; k < parts.size(); ++k) {
+      const Eigen::Index n = static_cast<Eigen::Index>(parts[k].groups);
+      truth.middleCols(filled, n) = parts[k].truth.leftCols(n);
+      filled += n;
+    }
     data->true_states = std::move(truth);
   }
   Value::List auxiliary_names;

@@ -33,6 +33,7 @@
 /// the buffer's, not the file's. A file is refused beyond kMaxCsvCells data cells
 /// (docs/limits.md), which bounds the data set.
 
+#include <atomic>
 #include <cstddef>
 #include <mutex>
 #include <optional>
@@ -61,8 +62,15 @@ class CsvMeasurementsSource final : public Source {
   /// Reads the header line only: every column the parameters name must be in it.
   void check_inputs() const override;
 
-  /// Parses a file with the configured layout (the work generate() does once).
-  DataSetPtr read() const;
+  /// Parses a file with the configured layout (the work generate() does once). With
+  /// `threads` > 1 a wide file of at least 2 MiB is read in parts, one per thread (each part
+  /// from a line start near k / threads of its bytes, its rows appended in order); the data set
+  /// is the same as on one thread, and so is any error: when a part fails, or times do not
+  /// increase across two parts, the file is read again on one thread, which reports the first
+  /// error in file order.
+  DataSetPtr read(int threads = 1) const;
+  /// Parts the last read() took (1 unless it read in parts), for tests and diagnostics.
+  int last_read_parts() const { return last_read_parts_.load(); }
 
  private:
   std::string node_;
@@ -83,6 +91,7 @@ class CsvMeasurementsSource final : public Source {
 
   std::mutex mutex_;
   DataSetPtr cached_;
+  mutable std::atomic<int> last_read_parts_{0};
 };
 
 }  // namespace estgraph::plugins

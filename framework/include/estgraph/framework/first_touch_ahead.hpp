@@ -28,9 +28,8 @@ namespace estgraph::framework {
 class FirstTouchAhead {
  public:
   /// Whether a FirstTouchAhead can work here: the heap policy is adopted and the kernel
-  /// populates (MADV_POPULATE_WRITE). `busy_threads`: threads that will compute; the helper is
-  /// worth it only when the process may use more CPUs than that.
-  static bool worthwhile(int busy_threads);
+  /// populates (MADV_POPULATE_WRITE). It is worth its thread only where a core is idle.
+  static bool available();
 
   /// Installs the allocation hook and starts the thread. At most one exists at a time (a
   /// second one throws std::logic_error).

@@ -41,6 +41,11 @@ struct RunContext {
   Reporter* reporter = nullptr;    ///< never null when called by the host
   const std::atomic<bool>* cancel = nullptr;  ///< set by the host on Ctrl-C; may be null
   std::filesystem::path output_directory;     ///< this run's results folder (sinks write here)
+  /// Threads this call may keep busy, itself included: 1 + the cores the host leaves idle
+  /// for it (a single run on a 4-core machine: 4; a campaign with a run on every core: 1). A
+  /// plugin may split a long task (reading a large file, formatting a long result) over that
+  /// many threads of its own; it must never use more, and its results must not depend on it.
+  int threads = 1;
 
   bool cancelled() const { return cancel != nullptr && cancel->load(std::memory_order_relaxed); }
   void progress(std::int64_t done, std::int64_t total, const std::string& status = {}) const;
