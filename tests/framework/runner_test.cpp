@@ -6,13 +6,16 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "estgraph/error.hpp"
 #include "estgraph/framework/experiment_runner.hpp"
 #include "estgraph/framework/plugin_registry.hpp"
 #include "estgraph/framework/results_folder.hpp"
+#include "estgraph/framework/usable_cpus.hpp"
 #include "estgraph/random.hpp"
 #include "estgraph/source.hpp"
 #include "../support/test_files.hpp"
@@ -432,3 +435,26 @@ TEST(Runner, InvalidGraphsThrowGraphErrorWithEveryDiagnostic) {
 }
 
 }  // namespace
+
+TEST(Runner, NodeCallsGetTheCoresTheRunsInFlightLeaveIdle) {
+  // RunContext::threads = min(threads asked, usable CPUs) / runs in flight, at least 1.
+  const int cpus = fw::usable_cpus();
+  const auto threads_of = [](const fw::ExperimentResult& r) {
+    std::set<double> seen;
+    for (const auto& m : r.metrics)
+      if (m) seen.insert(m->at("csv.threads"));
+    return seen;
+  };
+  fw::RunOptions one_run = options("call_threads_single", 0);
+  one_run.runs = 1;
+  one_run.sets = {"csv.report_threads=true"};
+  EXPECT_EQ(threads_of(fw::run_experiment(kGraphs / "toy_chain.yaml", one_run)), std::set<double>{double(cpus)});
+  fw::RunOptions asked_one = options("call_threads_one", 1);
+  asked_one.runs = 1;
+  asked_one.sets = one_run.sets;
+  EXPECT_EQ(threads_of(fw::run_experiment(kGraphs / "toy_chain.yaml", asked_one)), std::set<double>{1.0});
+  fw::RunOptions campaign = options("call_threads_campaign", 2);
+  campaign.sets = one_run.sets;
+  EXPECT_EQ(threads_of(fw::run_experiment(kGraphs / "toy_chain.yaml", campaign)),
+            std::set<double>{double(std::max(1, std::min(2, cpus) / 2))});
+}

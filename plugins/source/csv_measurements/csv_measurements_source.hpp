@@ -31,7 +31,8 @@
 /// The file is read in chunks through one reused buffer, each row parsed straight into the
 /// data set, which is sized once from the line count: reading takes the data set's memory and
 /// the buffer's, not the file's. A file is refused beyond kMaxCsvCells data cells
-/// (docs/limits.md), which bounds the data set.
+/// (docs/limits.md), which bounds the data set. With RunContext::threads > 1 a large wide file
+/// is read in parts, one per thread (read()); the data set and the errors are those of one thread.
 
 #include <atomic>
 #include <cstddef>

@@ -24,10 +24,12 @@ class ToyCsvSink : public estgraph::Sink {
     m.version = "2.0.0";
     m.description = "Per-chain CSV of means and simple metrics (framework test plugin)";
     m.parameters.string("prefix", "", "Prefix of the file names")
-        .path("reference", "", "Optional file that must exist (checks Path resolution)");
+        .path("reference", "", "Optional file that must exist (checks Path resolution)")
+        .boolean("report_threads", false, "Adds metric 'threads': the RunContext::threads of each call");
     return m;
   }
-  explicit ToyCsvSink(const estgraph::Parameters& p) : prefix_(p.string("prefix")), reference_(p.string("reference")) {
+  explicit ToyCsvSink(const estgraph::Parameters& p)
+      : prefix_(p.string("prefix")), reference_(p.string("reference")), report_threads_(p.boolean("report_threads")) {
     if (!reference_.empty() && !std::ifstream(reference_))
       p.fail("reference", "file not found: " + reference_);
     // The prefix comes from the graph: it must not lead out of the run's folder.
@@ -37,6 +39,7 @@ class ToyCsvSink : public estgraph::Sink {
 
   void consume(const std::vector<estgraph::ChainResult>& inputs, const estgraph::RunContext& context,
                estgraph::Metrics& metrics) override {
+    if (report_threads_) metrics["threads"] = context.threads;
     for (const estgraph::ChainResult& c : inputs) {
       std::ofstream out(estgraph::output_file(context, prefix_ + c.node + ".csv"));
       if (!out) throw estgraph::Error("sink.toy_csv: cannot write in " + context.output_directory.string());
@@ -84,6 +87,7 @@ class ToyCsvSink : public estgraph::Sink {
 
  private:
   std::string prefix_, reference_;
+  bool report_threads_ = false;
 };
 
 }  // namespace
