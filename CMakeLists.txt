@@ -80,6 +80,21 @@ if(NOT ESTGRAPH_MPI STREQUAL "OFF")
 endif()
 message(STATUS "estgraph: MPI campaigns ${ESTGRAPH_WITH_MPI} (ESTGRAPH_MPI=${ESTGRAPH_MPI})")
 
+# estgraph's own shared libraries (SDK, estimation, navigation, framework, MPI module) bind their
+# calls to their own functions at link time instead of through the dynamic loader, and do not
+# export their inline member functions: every estgraph process maps them, so their symbol
+# lookups are paid by every `estgraph validate` and `estgraph run` (docs/performance.md, "Fixed
+# cost"). Data (vtables, typeinfo, template statics) stays interposable, so the host and the
+# plugins still share one copy of each. Plugins are built with hidden visibility already
+# (EstgraphPlugin.cmake).
+function(estgraph_bind_locally target)
+  set_target_properties(${target} PROPERTIES VISIBILITY_INLINES_HIDDEN ON)
+  if(NOT APPLE)
+    target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+    target_link_options(${target} PRIVATE -Wl,-Bsymbolic-functions)
+  endif()
+endfunction()
+
 add_subdirectory(sdk)
 add_subdirectory(framework)
 add_subdirectory(plugins)

@@ -4,13 +4,15 @@ file(GLOB ESTGRAPH_FRAMEWORK_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(estgraph_framework SHARED ${ESTGRAPH_FRAMEWORK_SOURCES})
 add_library(estgraph::framework ALIAS estgraph_framework)
 target_include_directories(estgraph_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(estgraph_framework PUBLIC estgraph_sdk PRIVATE yaml-cpp fmt::fmt Threads::Threads)
+target_link_libraries(estgraph_framework PUBLIC estgraph_sdk PRIVATE yaml-cpp Threads::Threads)
+estgraph_bind_locally(estgraph_framework)
 target_link_libraries(estgraph_framework PRIVATE ${CMAKE_DL_LIBS})
 # The MPI campaign (mpi_campaign.hpp) is a module loaded only in an MPI job
 # (src/mpi_campaign_loader.cpp), so that no other estgraph process maps libmpi at start.
 if(ESTGRAPH_WITH_MPI)
   add_library(estgraph_mpi MODULE mpi/mpi_campaign.cpp)
   target_link_libraries(estgraph_mpi PRIVATE estgraph_framework MPI::MPI_C)
+  estgraph_bind_locally(estgraph_mpi)
   set_target_properties(estgraph_mpi PROPERTIES
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON INSTALL_RPATH "$ORIGIN")
   if(CMAKE_INSTALL_LIBDIR STREQUAL "lib")

@@ -20,7 +20,9 @@ target_include_directories(estgraph_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/core/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(estgraph_sdk PUBLIC Eigen3::Eigen Boost::headers PRIVATE fmt::fmt)  # fmt: shortest_decimal.cpp
+# fmt (shortest_decimal.cpp) header-only: one shared library fewer to map and relocate in every
+# process that loads the SDK.
+target_link_libraries(estgraph_sdk PUBLIC Eigen3::Eigen Boost::headers PRIVATE fmt::fmt-header-only)
 # Host and every plugin must agree on these (PLATFORM.md: Boost.DLL on 1.74).
 target_compile_definitions(estgraph_sdk PUBLIC BOOST_DLL_USE_STD_FS)
 target_compile_features(estgraph_sdk PUBLIC cxx_std_17)
@@ -54,6 +56,9 @@ set_target_properties(estgraph_navigation PROPERTIES
 # layout, so they get that RUNPATH from the start (no ':'-padded build RUNPATH, whose empty
 # entry the dynamic loader reads as the current directory; top-level CMakeLists.txt).
 set_target_properties(estgraph_sdk estgraph_estimation estgraph_navigation PROPERTIES INSTALL_RPATH "$ORIGIN")
+foreach(library IN ITEMS estgraph_sdk estgraph_estimation estgraph_navigation)
+  estgraph_bind_locally(${library})
+endforeach()
 if(CMAKE_INSTALL_LIBDIR STREQUAL "lib")
   set_target_properties(estgraph_sdk estgraph_estimation estgraph_navigation PROPERTIES BUILD_WITH_INSTALL_RPATH ON)
 endif()
