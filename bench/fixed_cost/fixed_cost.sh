@@ -18,13 +18,21 @@ echo "load:$(uptime | sed 's/.*load average://')"
 validate="$estgraph validate range_bearing_t10.yaml"
 run="$estgraph run range_bearing_t10.yaml --out $work/out -q"
 if command -v hyperfine >/dev/null; then
-  hyperfine -N --warmup 5 --runs "$runs" "$validate" "$run"
+  # Each run into a fresh folder: replacing the previous results adds the removal of the old
+  # folder, which on a loaded VM costs more than the run (docs/performance.md).
+  hyperfine -N --warmup 5 --runs "$runs" --prepare "rm -rf $work/out" "$validate" "$run"
 else
   for command in "$validate" "$run"; do
+    rm -rf "$work/out"
     $command >/dev/null
-    start=$(date +%s%N)
-    for _ in $(seq "$runs"); do $command >/dev/null; done
-    end=$(date +%s%N)
-    echo "$command: $(((end - start) / runs / 1000)) us (mean of $runs)"
+    total=0  # microseconds; $EPOCHREALTIME (bash 5) forks no process inside the timed span
+    for _ in $(seq "$runs"); do
+      rm -rf "$work/out"
+      start=${EPOCHREALTIME/./}
+      $command >/dev/null
+      end=${EPOCHREALTIME/./}
+      total=$((total + end - start))
+    done
+    echo "$command: $((total / runs)) us (mean of $runs)"
   done
 fi
