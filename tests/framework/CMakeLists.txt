@@ -85,6 +85,13 @@ add_test(NAME framework.runpath_has_no_current_directory
           ${ESTGRAPH_BUILD_PLUGIN_DIR})
 set_tests_properties(framework.runpath_has_no_current_directory PROPERTIES LABELS framework)
 
+# estgraph's libraries bind their own functions locally; no libfmt (docs/performance.md).
+if(NOT APPLE)
+  add_test(NAME framework.libraries_bind_their_own_functions
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/local_binding_check.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(framework.libraries_bind_their_own_functions PROPERTIES LABELS framework)
+endif()
+
 # MPI is a module loaded only by MPI ranks (mpi_campaign.hpp): not linked into estgraph.
 if(ESTGRAPH_WITH_MPI)
   add_test(NAME framework.mpi_module_loaded_only_by_mpi_ranks
