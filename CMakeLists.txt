@@ -61,6 +61,34 @@ endif()
 add_library(estgraph_fast_float INTERFACE IMPORTED)
 target_include_directories(estgraph_fast_float SYSTEM INTERFACE ${ESTGRAPH_FAST_FLOAT_INCLUDE_DIR})
 
+# xxHash (Debian libxxhash-dev): XXH3-64, the hash of the run journal's files (file_hash.hpp).
+# Found on the system, never downloaded.
+find_path(ESTGRAPH_XXHASH_INCLUDE_DIR xxhash.h)
+find_library(ESTGRAPH_XXHASH_LIBRARY xxhash)
+if(NOT ESTGRAPH_XXHASH_INCLUDE_DIR OR NOT ESTGRAPH_XXHASH_LIBRARY)
+  message(FATAL_ERROR "estgraph: xxHash not found (xxhash.h and libxxhash): install libxxhash-dev "
+                      "(scripts/install-dependencies.sh), or pass -DESTGRAPH_XXHASH_INCLUDE_DIR=<folder holding xxhash.h> "
+                      "-DESTGRAPH_XXHASH_LIBRARY=<libxxhash.so>")
+endif()
+add_library(estgraph_xxhash UNKNOWN IMPORTED)
+set_target_properties(estgraph_xxhash PROPERTIES
+  IMPORTED_LOCATION ${ESTGRAPH_XXHASH_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${ESTGRAPH_XXHASH_INCLUDE_DIR})
+# A libxxhash built with DISPATCH=1 (Debian's, on x86) has entry points that pick SSE2, AVX2 or
+# AVX-512 at run time; without them XXH3 runs at the library's baseline (SSE2 on x86-64).
+include(CheckCXXSourceCompiles)
+set(CMAKE_REQUIRED_INCLUDES ${ESTGRAPH_XXHASH_INCLUDE_DIR})
+set(CMAKE_REQUIRED_LIBRARIES ${ESTGRAPH_XXHASH_LIBRARY})
+check_cxx_source_compiles("
+#include <xxh_x86dispatch.h>
+int main() { XXH3_state_t* s = XXH3_createState(); return XXH3_64bits_update_dispatch(s, \"\", 0) == XXH_OK ? 0 : 1; }"
+  ESTGRAPH_XXHASH_HAS_X86_DISPATCH)
+unset(CMAKE_REQUIRED_INCLUDES)
+unset(CMAKE_REQUIRED_LIBRARIES)
+if(ESTGRAPH_XXHASH_HAS_X86_DISPATCH)
+  set_property(TARGET estgraph_xxhash PROPERTY INTERFACE_COMPILE_DEFINITIONS ESTGRAPH_XXHASH_DISPATCH=1)
+endif()
+
 # MPI campaigns across processes and machines (mpirun -n K estgraph run graph.yaml;
 # docs/campaigns.md): optional. AUTO uses MPI when found (Debian: libopenmpi-dev openmpi-bin).
 set(ESTGRAPH_MPI AUTO CACHE STRING "MPI campaigns (mpirun -n K estgraph run): AUTO (if found), ON (required), OFF")

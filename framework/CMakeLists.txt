@@ -4,7 +4,7 @@ file(GLOB ESTGRAPH_FRAMEWORK_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(estgraph_framework SHARED ${ESTGRAPH_FRAMEWORK_SOURCES})
 add_library(estgraph::framework ALIAS estgraph_framework)
 target_include_directories(estgraph_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(estgraph_framework PUBLIC estgraph_sdk PRIVATE yaml-cpp fmt::fmt Threads::Threads)
+target_link_libraries(estgraph_framework PUBLIC estgraph_sdk PRIVATE yaml-cpp fmt::fmt estgraph_xxhash Threads::Threads)
 target_link_libraries(estgraph_framework PRIVATE ${CMAKE_DL_LIBS})
 # The MPI campaign (mpi_campaign.hpp) is a module loaded only in an MPI job
 # (src/mpi_campaign_loader.cpp), so that no other estgraph process maps libmpi at start.

@@ -7,7 +7,7 @@ set -euo pipefail
 PACKAGES=(
   cmake g++ make pkg-config ca-certificates
   libeigen3-dev libboost-dev libyaml-cpp-dev libgeographiclib-dev libsuitesparse-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev libfast-float-dev gnuplot-nox rtklib
+  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev libfast-float-dev libxxhash-dev gnuplot-nox rtklib
   libhdf5-dev libopenmpi-dev openmpi-bin
 )
 if [ "${1:-}" = fuzz ]; then PACKAGES+=(clang libclang-rt-14-dev); fi

@@ -763,7 +763,7 @@ std::vector<JournalRecord> Campaign::records_to_keep() const {
     if (r.job < 0 || r.job >= jobs_ || last[static_cast<std::size_t>(r.job)] != i) continue;
     if (r.failed && options_.retry_failed) continue;
     const fs::path folder = run_directory(r.job);
-    const std::string problem = run_files_problem(folder, r.files);
+    const std::string problem = run_files_problem(folder, r.files, r.files_hashed_with);
     if (!problem.empty()) {
       note("note: " + job_prefix(job_point(r.job), r.job % runs_) + folder.string() + ": " + problem +
            "; the run runs again");

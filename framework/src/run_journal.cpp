@@ -22,16 +22,8 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kHeader = "estgraph-journal 1";
-constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
-constexpr std::uint64_t kFnvPrime = 1099511628211ull;
-
-std::uint64_t fnv1a(const char* data, std::size_t size, std::uint64_t h = kFnvOffset) {
-  for (std::size_t i = 0; i < size; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= kFnvPrime;
-  }
-  return h;
-}
+/// The tag of a line's file hashes (run_journal.hpp); FNV-1a lines have none.
+constexpr const char* kXxh3Tag = "xxh3";
 
 std::string hex64(std::uint64_t v) {
   char buffer[17];
@@ -69,7 +61,7 @@ class LineWriter {
   }
   void number(std::uint64_t v) { field(std::to_string(v)); }
   void bits(double x) { field(hex64(bits_of(x))); }
-  std::string finish() const { return line_ + "\t#" + hex64(fnv1a(line_.data(), line_.size())) + "\n"; }
+  std::string finish() const { return line_ + "\t#" + hex64(fnv1a_64(line_.data(), line_.size())) + "\n"; }
 
  private:
   std::string line_;
@@ -79,6 +71,11 @@ class LineReader {
  public:
   explicit LineReader(std::vector<std::string> fields) : fields_(std::move(fields)) {}
   bool done() const { return at_ == fields_.size(); }
+  /// The next field as written (not decoded), "" at the end.
+  const std::string& peek() const {
+    static const std::string none;
+    return at_ < fields_.size() ? fields_[at_] : none;
+  }
   std::optional<std::string> text() {
     if (at_ >= fields_.size()) return std::nullopt;
     return decode(fields_[at_++]);
@@ -118,7 +115,16 @@ bool get_numbers(LineReader& r, std::map<std::string, double>& numbers) {
   return true;
 }
 
-std::optional<JournalRecord> parse_record(const std::string& payload) {
+/// A tag is a lower-case word; the field in its place on an FNV-1a line is a number.
+bool is_hash_tag(const std::string& field) {
+  return !field.empty() && field[0] >= 'a' && field[0] <= 'z' &&
+         field.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") == std::string::npos;
+}
+
+/// The record of a line's payload; nullopt with `why` ("is not a journal record", "hashes its
+/// files with 'x', ...") if the line cannot be used.
+std::optional<JournalRecord> parse_record(const std::string& payload, std::string& why) {
+  why = "is not a journal record";
   std::vector<std::string> fields;
   std::size_t start = 0;
   for (;;) {
@@ -135,6 +141,15 @@ std::optional<JournalRecord> parse_record(const std::string& payload) {
   const std::optional<std::uint64_t> job = r.number();
   if (!job || *job > static_cast<std::uint64_t>(INT32_MAX)) return std::nullopt;
   record.job = static_cast<int>(*job);
+  record.files_hashed_with = FileHash::fnv1a_64;
+  if (is_hash_tag(r.peek())) {
+    const std::string tag = *r.text();
+    if (tag != kXxh3Tag) {
+      why = "hashes its files with '" + tag + "', which this estgraph does not know";
+      return std::nullopt;
+    }
+    record.files_hashed_with = FileHash::xxh3_64;
+  }
   const std::optional<std::uint64_t> files = r.number();
   if (!files) return std::nullopt;
   for (std::uint64_t i = 0; i < *files; ++i) {
@@ -189,6 +204,7 @@ std::string journal_line(const JournalRecord& record) {
   LineWriter w;
   w.field(record.failed ? "F" : "R");
   w.number(static_cast<std::uint64_t>(record.job));
+  if (record.files_hashed_with == FileHash::xxh3_64) w.field(kXxh3Tag);
   w.number(record.files.size());
   for (const JournalFile& f : record.files) {
     w.field(f.name);
@@ -231,13 +247,14 @@ JournalContents read_journal(const fs::path& file) {
     const std::size_t mark = line.rfind("\t#");
     const std::optional<std::uint64_t> checksum =
         mark == std::string::npos ? std::nullopt : parse_hex64(line.substr(mark + 2));
-    if (!checksum || *checksum != fnv1a(line.data(), mark)) {
+    if (!checksum || *checksum != fnv1a_64(line.data(), mark)) {
       contents.stopped = where + " fails its checksum";
       break;
     }
-    std::optional<JournalRecord> record = parse_record(line.substr(0, mark));
+    std::string why;
+    std::optional<JournalRecord> record = parse_record(line.substr(0, mark), why);
     if (!record) {
-      contents.stopped = where + " is not a journal record";
+      contents.stopped = where + " " + why;
       break;
     }
     contents.records.push_back(std::move(*record));
@@ -272,17 +289,7 @@ void sort_journal(const fs::path& file) {
   write_text_file(file, journal_text(records));
 }
 
-std::uint64_t file_hash(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error("cannot read " + file.string());
-  std::uint64_t h = kFnvOffset;
-  char buffer[65536];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) h = fnv1a(buffer, static_cast<std::size_t>(in.gcount()), h);
-  if (in.bad()) throw Error("cannot read " + file.string());
-  return h;
-}
-
-std::vector<JournalFile> list_run_files(const fs::path& folder) {
+std::vector<JournalFile> list_run_files(const fs::path& folder, FileHash hash) {
   std::vector<JournalFile> files;
   std::error_code ec;
   if (!fs::is_directory(fs::symlink_status(folder, ec))) return files;
@@ -293,17 +300,17 @@ std::vector<JournalFile> list_run_files(const fs::path& folder) {
     if (!fs::is_regular_file(status)) continue;
     const std::uintmax_t size = it->file_size(ec);
     if (ec) break;
-    files.push_back(JournalFile{it->path().lexically_relative(folder).generic_string(), size, file_hash(it->path())});
+    files.push_back(JournalFile{it->path().lexically_relative(folder).generic_string(), size, file_hash(it->path(), hash)});
   }
   if (ec) throw Error("cannot list " + folder.string() + ": " + ec.message());
   std::sort(files.begin(), files.end(), [](const JournalFile& a, const JournalFile& b) { return a.name < b.name; });
   return files;
 }
 
-std::string run_files_problem(const fs::path& folder, const std::vector<JournalFile>& expected) {
+std::string run_files_problem(const fs::path& folder, const std::vector<JournalFile>& expected, FileHash hash) {
   std::vector<JournalFile> found;
   try {
-    found = list_run_files(folder);
+    found = list_run_files(folder, hash);
   } catch (const std::exception& e) {
     return e.what();
   }

@@ -57,6 +57,8 @@ estgraph_framework_test(test_framework_profile profile_test.cpp)
 estgraph_framework_test(test_framework_results_folder results_folder_safety_test.cpp)
 # kill -9 and --resume of campaigns on the real executable (docs/campaigns.md).
 estgraph_framework_test(test_framework_resume resume_test.cpp)
+# The journal's file hashes: XXH3-64 against xxhsum's values, FNV-1a 64 against its definition.
+estgraph_framework_test(test_framework_file_hash file_hash_test.cpp)
 estgraph_framework_test(test_framework_input_limits input_limits_test.cpp)
 # MPI campaigns: the mpirun tests skip in a build without MPI (ESTGRAPH_MPI).
 estgraph_framework_test(test_framework_mpi mpi_test.cpp)

@@ -10,7 +10,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cinttypes>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <chrono>
 #include <filesystem>
@@ -18,6 +20,7 @@
 #include <map>
 #include <random>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -58,9 +61,15 @@ std::map<std::string, std::string> tree(const fs::path& root) {
   return out;
 }
 
-/// The recursive byte comparison: equal trees but for timing.json (docs/campaigns.md).
-void expect_identical_results(const fs::path& resumed, const fs::path& reference) {
+/// The recursive byte comparison: equal trees but for timing.json (docs/campaigns.md) and the
+/// files in `also_differ`.
+void expect_identical_results(const fs::path& resumed, const fs::path& reference,
+                              const std::set<std::string>& also_differ = {}) {
   auto a = tree(resumed), b = tree(reference);
+  for (const std::string& name : also_differ) {
+    ASSERT_EQ(a.erase(name), 1u) << name;
+    ASSERT_EQ(b.erase(name), 1u) << name;
+  }
   ASSERT_EQ(a.erase("timing.json"), 1u);
   ASSERT_EQ(b.erase("timing.json"), 1u);
   ASSERT_EQ(a.size(), b.size());
@@ -352,6 +361,117 @@ TEST(Resume, ATornJournalLineCountsAsNotDone) {
   expect_identical_results(folder / "out2", folder / "reference");
 }
 
+// ---- journals of other hashes (run_journal.hpp: the line's hash tag) ------------------------
+
+/// `payload` as a journal line: TAB, '#', its FNV-1a 64 checksum in 16 hex digits, end of line.
+std::string journal_line_of(const std::string& payload) {
+  char checksum[17];
+  std::snprintf(checksum, sizeof checksum, "%016" PRIx64, fw::fnv1a_64(payload.data(), payload.size()));
+  return payload + "\t#" + checksum + "\n";
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find(separator, start)) != std::string::npos; start = end + 1)
+    parts.push_back(text.substr(start, end - start));
+  parts.push_back(text.substr(start));
+  return parts;
+}
+
+/// The journal's lines after the header, each with its end of line.
+std::vector<std::string> journal_lines(const fs::path& journal) {
+  std::vector<std::string> lines = split(read_file(journal), '\n');
+  EXPECT_EQ(lines.front(), "estgraph-journal 1");
+  EXPECT_EQ(lines.back(), "");  // the text ends with an end of line
+  lines.erase(lines.begin());
+  lines.pop_back();
+  for (std::string& line : lines) line += '\n';
+  return lines;
+}
+
+/// A line's payload: up to the TAB before '#'.
+std::string payload_of(const std::string& line) { return line.substr(0, line.rfind("\t#")); }
+
+/// `line` of `staging`'s journal as the estgraph before XXH3 wrote it: no hash tag after the job,
+/// and each file's hash FNV-1a 64 (computed here from the definition) of the file as it is now.
+std::string as_fnv1a_line(const std::string& line, const fs::path& staging) {
+  std::vector<std::string> fields = split(payload_of(line), '\t');
+  EXPECT_EQ(fields.at(2), "xxh3") << line;
+  fields.erase(fields.begin() + 2);
+  char run[16];
+  std::snprintf(run, sizeof run, "run-%04d", std::stoi(fields.at(1)));
+  const int files = std::stoi(fields.at(2));
+  for (int i = 0; i < files; ++i) {
+    std::uint64_t h = 14695981039346656037ull;
+    for (unsigned char c : read_file(staging / "runs" / run / fields.at(3 + 3 * i))) h = (h ^ c) * 1099511628211ull;
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016" PRIx64, h);
+    fields.at(5 + 3 * i) = hex;
+  }
+  std::string payload = fields.front();
+  for (std::size_t i = 1; i < fields.size(); ++i) payload += "\t" + fields[i];
+  return journal_line_of(payload);
+}
+
+void write_journal(const fs::path& staging, const std::vector<std::string>& lines) {
+  std::string text = "estgraph-journal 1\n";
+  for (const std::string& line : lines) text += line;
+  write(staging / fw::kRunJournalName, text);
+}
+
+TEST(Resume, AJournalOfTheFnv1aEstgraphResumesItsCompleteRunsAndRecomputesAChangedOne) {
+  const fs::path folder = scratch("fnv1a_journal");
+  ASSERT_EQ(reference_campaign(folder, "toy_chain.yaml", 12).code, 0);
+  const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 12, 6);
+  std::vector<std::string> old_lines;
+  for (const std::string& line : journal_lines(staging / fw::kRunJournalName))
+    old_lines.push_back(as_fnv1a_line(line, staging));
+  ASSERT_EQ(old_lines.size(), 6u);
+  ASSERT_EQ(old_lines[2].rfind("R\t2\t3\tdata.csv\t", 0), 0u) << old_lines[2];  // the untagged form
+  write_journal(staging, old_lines);
+  // Run 2's estimates change after its line was written, keeping their size.
+  const fs::path changed = staging / "runs" / "run-0002" / "kf.csv";
+  std::string text = read_file(changed);
+  ASSERT_GT(text.size(), 100u);
+  text[text.size() / 2] = text[text.size() / 2] == '1' ? '2' : '1';
+  write(changed, text);
+
+  const Exit r = estgraph(resume(folder / "out"), folder / "resume.log");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_OUTPUT(r, "note: run 2, /\\S+/runs/run-0002: kf\\.csv changed since it was written \\(its hash differs from "
+                   "the journal's\\); the run runs again\n");
+  EXPECT_OUTPUT(r, "resumed /\\S+: 5 of 12 runs done, 7 to run\n");
+  // The runs kept keep their lines as written; the others have this estgraph's (XXH3) lines,
+  // those of the uninterrupted campaign. Every other file is the uninterrupted campaign's.
+  const std::vector<std::string> reference = journal_lines(folder / "reference" / fw::kRunJournalName);
+  const std::vector<std::string> resumed = journal_lines(folder / "out" / fw::kRunJournalName);
+  ASSERT_EQ(resumed.size(), 12u);
+  for (std::size_t job = 0; job < 12; ++job)
+    EXPECT_EQ(resumed[job], job < 6 && job != 2 ? old_lines[job] : reference[job]) << "run " << job;
+  expect_identical_results(folder / "out", folder / "reference", {fw::kRunJournalName, ".estgraph-results"});
+}
+
+TEST(Resume, AJournalLineWithAnUnknownHashCountsAsNotDoneWithTheRunsAfterIt) {
+  const fs::path folder = scratch("unknown_hash");
+  ASSERT_EQ(reference_campaign(folder, "toy_chain.yaml", 12).code, 0);
+  const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 12, 6);
+  std::vector<std::string> lines = journal_lines(staging / fw::kRunJournalName);
+  ASSERT_EQ(lines.size(), 6u);
+  // Run 3's line as an estgraph that hashes with another function would write it (its checksum
+  // is right: the line is whole, but its files cannot be checked).
+  const std::string payload = payload_of(lines[3]);
+  ASSERT_EQ(payload.rfind("R\t3\txxh3\t", 0), 0u) << payload;
+  lines[3] = journal_line_of("R\t3\tblake3\t" + payload.substr(std::strlen("R\t3\txxh3\t")));
+  write_journal(staging, lines);
+  const Exit r = estgraph(resume(folder / "out"), folder / "resume.log");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_OUTPUT(r, "note: /\\S+/runs\\.journal line 5 hashes its files with 'blake3', which this estgraph does not "
+                   "know: the runs it does not record run again\n");
+  EXPECT_OUTPUT(r, "resumed /\\S+: 3 of 12 runs done, 9 to run\n");
+  expect_identical_results(folder / "out", folder / "reference");
+}
+
 TEST(Resume, FailedRunsStayFailedUnlessRetried) {
   // throwing.yaml: 6 runs, run 3 throws. Killed in run 4 (after run 3 was recorded as failed).
   const fs::path folder = scratch("retry");
@@ -548,13 +668,25 @@ TEST(RunJournal, RecordsRoundTripExactly) {
   failed.node = "kf";
   failed.plugin = "filter.x 1.0.0";
   failed.message = "run 7, node 'kf': \"quoted\"\tand\nnewline";
+  fw::JournalRecord before_xxh3;  // a line of the estgraph before XXH3: its file hashes are FNV-1a
+  before_xxh3.job = 3;
+  before_xxh3.files = {{"kf.csv", 25, 0x0123456789abcdefull}};
+  before_xxh3.files_hashed_with = fw::FileHash::fnv1a_64;
   {
     fw::RunJournal journal(folder / fw::kRunJournalName, {done});
     journal.append(failed);
+    journal.append(before_xxh3);
   }
   const fw::JournalContents read_back = fw::read_journal(folder / fw::kRunJournalName);
   EXPECT_EQ(read_back.stopped, "");
-  ASSERT_EQ(read_back.records.size(), 2u);
+  ASSERT_EQ(read_back.records.size(), 3u);
+  EXPECT_EQ(read_back.records[0].files_hashed_with, fw::FileHash::xxh3_64);
+  EXPECT_EQ(read_back.records[1].files_hashed_with, fw::FileHash::xxh3_64);
+  EXPECT_EQ(read_back.records[2].files_hashed_with, fw::FileHash::fnv1a_64);
+  EXPECT_EQ(read_back.records[2].files, before_xxh3.files);
+  // The FNV-1a line is written as that estgraph wrote it: no tag after the job.
+  EXPECT_EQ(fw::journal_line(before_xxh3).rfind("R\t3\t1\tkf.csv\t25\t0123456789abcdef\t0\t0\t0\t#", 0), 0u);
+  EXPECT_EQ(fw::journal_line(done).rfind("R\t41\txxh3\t2\t", 0), 0u);
   const fw::JournalRecord& a = read_back.records[0];
   EXPECT_EQ(a.job, 41);
   EXPECT_FALSE(a.failed);
@@ -574,9 +706,34 @@ TEST(RunJournal, RecordsRoundTripExactly) {
   EXPECT_EQ(b.message, failed.message);
   // One line per record: no field's TAB or newline leaks into the file unescaped.
   const std::string text = read_file(folder / fw::kRunJournalName);
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4);
   fw::sort_journal(folder / fw::kRunJournalName);
-  EXPECT_EQ(fw::read_journal(folder / fw::kRunJournalName).records.front().job, 7);
+  const fw::JournalContents sorted = fw::read_journal(folder / fw::kRunJournalName);
+  ASSERT_EQ(sorted.records.size(), 3u);
+  EXPECT_EQ(sorted.records[0].job, 3);
+  EXPECT_EQ(sorted.records[0].files_hashed_with, fw::FileHash::fnv1a_64);  // rewritten as it was
+  EXPECT_EQ(sorted.records[1].job, 7);
+
+  // A whole line whose files are hashed by a function this estgraph does not know: reading
+  // stops there, as at a corrupted line. A tag that is not a lower-case word is no record.
+  const std::string header = "estgraph-journal 1\n";
+  const std::string xxh3_line = fw::journal_line(done);
+  auto with_tag = [&](const std::string& tag) {
+    std::string payload = xxh3_line.substr(0, xxh3_line.rfind("\t#"));
+    payload.replace(payload.find("\txxh3\t"), 6, "\t" + tag + "\t");
+    return journal_line_of(payload);
+  };
+  for (const auto& [tag, stopped] :
+       {std::pair<std::string, std::string>("xxh4", "line 3 hashes its files with 'xxh4', which this estgraph does not know"),
+        std::pair<std::string, std::string>("XXH3", "line 3 is not a journal record")}) {
+    write(folder / "tagged", header + fw::journal_line(failed) + with_tag(tag) + fw::journal_line(before_xxh3));
+    const fw::JournalContents tagged = fw::read_journal(folder / "tagged");
+    EXPECT_EQ(tagged.stopped, stopped) << tag;
+    ASSERT_EQ(tagged.records.size(), 1u) << tag;
+    EXPECT_EQ(tagged.records[0].job, 7);
+  }
+  write(folder / "tagged", header + with_tag("xxh3"));  // the helper itself: the real tag reads back
+  EXPECT_EQ(fw::read_journal(folder / "tagged").records.at(0).files, done.files);
 
   write(folder / "other", "estgraph-results 1\n");
   EXPECT_THROW(
@@ -601,19 +758,27 @@ TEST(RunJournal, RunFilesProblemNamesTheFirstDifference) {
   ASSERT_EQ(files.size(), 2u);
   EXPECT_EQ(files[0].name, "a.csv");
   EXPECT_EQ(files[0].size, 6u);
+  EXPECT_EQ(files[1].hash, 0x1bf67208bddf1edbull);  // printf 'x\n' | xxhsum -H3 (xxhsum 0.8.1)
+  EXPECT_EQ(fw::run_files_problem(folder, files, fw::FileHash::xxh3_64), "");
+  // The files of a journal line written before XXH3 verify with FNV-1a, and only with it.
+  const std::vector<fw::JournalFile> fnv1a_files = fw::list_run_files(folder, fw::FileHash::fnv1a_64);
   // FNV-1a 64 of "x\n", computed by hand: offset basis, then xor and multiply per byte.
   std::uint64_t h = 14695981039346656037ull;
   for (unsigned char c : std::string("x\n")) h = (h ^ c) * 1099511628211ull;
-  EXPECT_EQ(files[1].hash, h);
-  EXPECT_EQ(fw::run_files_problem(folder, files), "");
+  EXPECT_EQ(fnv1a_files[1].hash, h);
+  EXPECT_EQ(fw::run_files_problem(folder, fnv1a_files, fw::FileHash::fnv1a_64), "");
+  EXPECT_EQ(fw::run_files_problem(folder, fnv1a_files, fw::FileHash::xxh3_64),
+            "a.csv changed since it was written (its hash differs from the journal's)");
   write(folder / "b.csv", "y\n");
-  EXPECT_EQ(fw::run_files_problem(folder, files), "b.csv changed since it was written (its hash differs from the journal's)");
+  for (const auto& [listed, hash] : {std::pair(files, fw::FileHash::xxh3_64), std::pair(fnv1a_files, fw::FileHash::fnv1a_64)})
+    EXPECT_EQ(fw::run_files_problem(folder, listed, hash),
+              "b.csv changed since it was written (its hash differs from the journal's)");
   write(folder / "b.csv", "x\n");
   write(folder / "c.csv", "");
-  EXPECT_EQ(fw::run_files_problem(folder, files), "c.csv is not in the journal");
+  EXPECT_EQ(fw::run_files_problem(folder, files, fw::FileHash::xxh3_64), "c.csv is not in the journal");
   fs::remove(folder / "c.csv");
   fs::remove(folder / "a.csv");
-  EXPECT_EQ(fw::run_files_problem(folder, files), "a.csv is missing");
+  EXPECT_EQ(fw::run_files_problem(folder, files, fw::FileHash::xxh3_64), "a.csv is missing");
 }
 
 TEST(YamlDifference, ListsChangedAddedAndRemovedKeysOnly) {

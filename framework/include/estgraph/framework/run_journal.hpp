@@ -3,22 +3,30 @@
 /// The campaign's record of finished runs, `runs.journal` in the results folder: one line per
 /// run that ended (completed, or failed and recorded), appended when the run's files are all
 /// written. A run counts as complete only when its line is there and its folder still holds
-/// exactly the files the line lists (names, sizes, FNV-1a hashes), so `estgraph run --resume`
+/// exactly the files the line lists (names, sizes, content hashes), so `estgraph run --resume`
 /// can rebuild metrics.csv and summary.json from the journal without re-running (docs/campaigns.md).
 ///
 ///     estgraph-journal 1
-///     R <job> <files> (<name> <size> <hash>)* <metrics> (<name> <bits>)* <warnings> (<node> <message>)*
+///     R <job> [<hash>] <files> (<name> <size> <hash>)* <metrics> (<name> <bits>)* <warnings> (<node> <message>)*
 ///       <counters> (<name> <bits>)* #<checksum>
-///     F <job> <files> ... <counters> ... <node> <plugin> <message> #<checksum>
+///     F <job> [<hash>] <files> ... <counters> ... <node> <plugin> <message> #<checksum>
 ///
 /// Fields are TAB-separated; '%', TAB, CR and LF in a field are written %25, %09, %0D, %0A.
 /// Numbers are the hexadecimal bits of the double (exact), hashes and the checksum 16 hex
-/// digits; the checksum is FNV-1a 64 of the line up to the TAB before '#'. A line is appended
-/// with one write(2) on an O_APPEND descriptor; a process killed during it (SIGKILL can cut a
-/// write to a regular file short) leaves a torn last line, which fails its checksum: reading
-/// stops at the first line that is torn or does not check, and the runs after it count as not
-/// done. Lines are in completion order while the campaign runs; a completed campaign's journal
-/// is rewritten in job order (write_sorted), so that it is the same whatever the schedule.
+/// digits; the checksum is FNV-1a 64 of the line up to the TAB before '#'.
+///
+/// `[<hash>]` names the hash of the line's file hashes (file_hash.hpp): `xxh3` (XXH3-64), which
+/// estgraph writes; absent, FNV-1a 64 — the lines written before the tag existed, which still
+/// verify (the field after the job is then the number of files, never a word). A line with
+/// another tag (a lower-case word) was written by an estgraph that hashes differently: its
+/// files cannot be checked, so reading stops there as at a corrupted line.
+///
+/// A line is appended with one write(2) on an O_APPEND descriptor; a process killed during it
+/// (SIGKILL can cut a write to a regular file short) leaves a torn last line, which fails its
+/// checksum: reading stops at the first line that is torn, does not check or cannot be used, and
+/// the runs after it count as not done. Lines are in completion order while the campaign runs;
+/// a completed campaign's journal is rewritten in job order (sort_journal), so that it is the
+/// same whatever the schedule. A rewritten line keeps its hash (an FNV-1a line stays one).
 ///
 /// Durability: nothing is fsync'ed. A kill -9 loses nothing the process wrote (it is in the
 /// page cache). After a power loss or an OS crash, files and journal lines may be lost or
@@ -35,17 +43,20 @@
 #include <utility>
 #include <vector>
 
+#include "estgraph/framework/file_hash.hpp"
 #include "estgraph/sink.hpp"
 
 namespace estgraph::framework {
 
 inline constexpr const char* kRunJournalName = "runs.journal";
+/// The hash of the files of the lines this estgraph writes.
+inline constexpr FileHash kJournalFileHash = FileHash::xxh3_64;
 
 /// One file of a run's folder.
 struct JournalFile {
   std::string name;  ///< relative to the run's folder, '/'-separated
   std::uintmax_t size = 0;
-  std::uint64_t hash = 0;  ///< FNV-1a 64 of the contents
+  std::uint64_t hash = 0;  ///< of the contents, by the record's files_hashed_with
   bool operator==(const JournalFile& other) const {
     return name == other.name && size == other.size && hash == other.hash;
   }
@@ -55,6 +66,7 @@ struct JournalRecord {
   int job = -1;         ///< index in the campaign (sweep point major, then run)
   bool failed = false;  ///< recorded as failed (keep-going); node/plugin/message say why
   std::vector<JournalFile> files;  ///< the run folder's regular files, sorted by name
+  FileHash files_hashed_with = kJournalFileHash;
   Metrics metrics;
   std::vector<std::pair<std::string, std::string>> warnings;  ///< (node, message), in order reported
   std::map<std::string, double> counters;                     ///< "node.counter" -> sum
@@ -67,7 +79,8 @@ std::string journal_line(const JournalRecord& record);
 struct JournalContents {
   std::vector<JournalRecord> records;  ///< the valid lines, in file order
   /// "" if every line was valid; else why reading stopped ("line 12 is torn (no end of line)",
-  /// "line 7 fails its checksum"). Only the records before that line are returned.
+  /// "line 7 fails its checksum", "line 5 hashes its files with 'blake3', which this estgraph
+  /// does not know"). Only the records before that line are returned.
   std::string stopped;
 };
 
@@ -104,13 +117,11 @@ void sort_journal(const std::filesystem::path& file);
 
 /// Every regular file under `folder` (recursively, links not followed), sorted by name, with
 /// size and hash. Empty if the folder does not exist. Throws Error if a file cannot be read.
-std::vector<JournalFile> list_run_files(const std::filesystem::path& folder);
+std::vector<JournalFile> list_run_files(const std::filesystem::path& folder, FileHash hash = kJournalFileHash);
 
-/// Why `folder` does not hold exactly `expected` ("" if it does): the first difference,
-/// e.g. "estimates.csv has 120 bytes, the journal recorded 4410".
-std::string run_files_problem(const std::filesystem::path& folder, const std::vector<JournalFile>& expected);
-
-/// FNV-1a 64 of a file's contents.
-std::uint64_t file_hash(const std::filesystem::path& file);
+/// Why `folder` does not hold exactly `expected`, whose hashes are `hash` ("" if it does): the
+/// first difference, e.g. "estimates.csv has 120 bytes, the journal recorded 4410".
+std::string run_files_problem(const std::filesystem::path& folder, const std::vector<JournalFile>& expected,
+                              FileHash hash);
 
 }  // namespace estgraph::framework
