@@ -24,29 +24,13 @@ namespace {
 
 constexpr std::uint64_t kFnv1aPrime = 1099511628211ull;
 
-/// A thread's read buffer and XXH3 state, made for its first file and reused for the others: a
-/// fresh 128 KiB buffer per file would be a fresh mapping (malloc's mmap threshold) whose pages
-/// fault in again every time.
-class HashingBuffers {
- public:
-  HashingBuffers() : bytes_(new char[kFileHashReadBytes]), xxh3_(XXH3_createState()) {
-    if (xxh3_ == nullptr) throw std::bad_alloc();
-  }
-  ~HashingBuffers() { XXH3_freeState(xxh3_); }
-  HashingBuffers(const HashingBuffers&) = delete;
-  HashingBuffers& operator=(const HashingBuffers&) = delete;
-
-  char* bytes() { return bytes_.get(); }
-  XXH3_state_t* xxh3() { return xxh3_; }
-
- private:
-  std::unique_ptr<char[]> bytes_;
-  XXH3_state_t* xxh3_;
-};
-
-HashingBuffers& thread_buffers() {
-  thread_local HashingBuffers buffers;
-  return buffers;
+/// The thread's XXH3 state, made for its first file and reused: its layout is libxxhash's
+/// (XXH3_createState), so it cannot live on the stack without pinning the library's version.
+XXH3_state_t* thread_xxh3_state() {
+  thread_local const std::unique_ptr<XXH3_state_t, XXH_errorcode (*)(XXH3_state_t*)> state(XXH3_createState(),
+                                                                                          XXH3_freeState);
+  if (!state) throw std::bad_alloc();
+  return state.get();
 }
 
 /// Passes the file's contents to `consume(data, size)` piece by piece, in order.
@@ -81,15 +65,18 @@ std::uint64_t fnv1a_64(const char* data, std::size_t size, std::uint64_t hash) {
 }
 
 std::uint64_t file_hash(const std::filesystem::path& file, FileHash kind) {
-  HashingBuffers& buffers = thread_buffers();
+  // On the stack, not the heap: under the run heap (run_heap.hpp) a request this large is served
+  // from the arena after consolidating the small blocks the run freed, which cost ~40
+  // instructions per epoch of a 20 000-epoch run (callgrind, malloc_consolidate).
+  alignas(64) char buffer[kFileHashReadBytes];
   if (kind == FileHash::fnv1a_64) {
     std::uint64_t hash = kFnv1aOffsetBasis;
-    read_in_pieces(file, buffers.bytes(), [&](const char* data, std::size_t size) { hash = fnv1a_64(data, size, hash); });
+    read_in_pieces(file, buffer, [&](const char* data, std::size_t size) { hash = fnv1a_64(data, size, hash); });
     return hash;
   }
-  XXH3_state_t* state = buffers.xxh3();
+  XXH3_state_t* state = thread_xxh3_state();
   XXH3_64bits_reset(state);
-  read_in_pieces(file, buffers.bytes(), [&](const char* data, std::size_t size) { XXH3_64bits_update(state, data, size); });
+  read_in_pieces(file, buffer, [&](const char* data, std::size_t size) { XXH3_64bits_update(state, data, size); });
   return XXH3_64bits_digest(state);
 }
 

@@ -19,8 +19,8 @@ enum class FileHash {
   xxh3_64,   ///< XXH3-64 (xxHash 0.8.x, seed 0)
 };
 
-/// What files are read in: a read(2) of this many bytes per call into a buffer reused by the
-/// thread (stated so that the tests can straddle it).
+/// What files are read in: a read(2) of this many bytes per call into a buffer on the stack
+/// (stated so that the tests can straddle it).
 inline constexpr std::size_t kFileHashReadBytes = 128 * 1024;
 
 inline constexpr std::uint64_t kFnv1aOffsetBasis = 14695981039346656037ull;
