@@ -420,14 +420,26 @@ void write_journal(const fs::path& staging, const std::vector<std::string>& line
   write(staging / fw::kRunJournalName, text);
 }
 
+/// In scratch folder `name`: the uninterrupted 12-run toy_chain campaign (`reference`) and the
+/// same campaign killed in run 6, so that runs 0-5 are journaled: its staging folder and lines.
+struct KilledInRunSix {
+  fs::path folder, staging;
+  std::vector<std::string> lines;
+};
+KilledInRunSix reference_and_killed_in_run_six(const std::string& name) {
+  KilledInRunSix k;
+  k.folder = scratch(name);
+  EXPECT_EQ(reference_campaign(k.folder, "toy_chain.yaml", 12).code, 0);
+  k.staging = killed_campaign(kGraphs / "toy_chain.yaml", k.folder / "out", 12, 6);
+  k.lines = journal_lines(k.staging / fw::kRunJournalName);
+  return k;
+}
+
 TEST(Resume, AJournalOfTheFnv1aEstgraphResumesItsCompleteRunsAndRecomputesAChangedOne) {
-  const fs::path folder = scratch("fnv1a_journal");
-  ASSERT_EQ(reference_campaign(folder, "toy_chain.yaml", 12).code, 0);
-  const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 12, 6);
+  const auto [folder, staging, lines] = reference_and_killed_in_run_six("fnv1a_journal");
+  ASSERT_EQ(lines.size(), 6u);
   std::vector<std::string> old_lines;
-  for (const std::string& line : journal_lines(staging / fw::kRunJournalName))
-    old_lines.push_back(as_fnv1a_line(line, staging));
-  ASSERT_EQ(old_lines.size(), 6u);
+  for (const std::string& line : lines) old_lines.push_back(as_fnv1a_line(line, staging));
   ASSERT_EQ(old_lines[2].rfind("R\t2\t3\tdata.csv\t", 0), 0u) << old_lines[2];  // the untagged form
   write_journal(staging, old_lines);
   // Run 2's estimates change after its line was written, keeping their size.
@@ -453,10 +465,7 @@ TEST(Resume, AJournalOfTheFnv1aEstgraphResumesItsCompleteRunsAndRecomputesAChang
 }
 
 TEST(Resume, AJournalLineWithAnUnknownHashCountsAsNotDoneWithTheRunsAfterIt) {
-  const fs::path folder = scratch("unknown_hash");
-  ASSERT_EQ(reference_campaign(folder, "toy_chain.yaml", 12).code, 0);
-  const fs::path staging = killed_campaign(kGraphs / "toy_chain.yaml", folder / "out", 12, 6);
-  std::vector<std::string> lines = journal_lines(staging / fw::kRunJournalName);
+  auto [folder, staging, lines] = reference_and_killed_in_run_six("unknown_hash");
   ASSERT_EQ(lines.size(), 6u);
   // Run 3's line as an estgraph that hashes with another function would write it (its checksum
   // is right: the line is whole, but its files cannot be checked).
