@@ -50,6 +50,11 @@ inline estgraph::Value real(double x) { return estgraph::Value::real(x); }
 inline estgraph::Value text(const std::string& s) { return estgraph::Value::string(s); }
 inline estgraph::Value integer(std::int64_t i) { return estgraph::Value::integer(i); }
 inline estgraph::Value boolean(bool b) { return estgraph::Value::boolean(b); }
+inline estgraph::Value names(const std::vector<std::string>& list) {
+  estgraph::Value::List items;
+  for (const auto& s : list) items.push_back(estgraph::Value::string(s));
+  return estgraph::Value::list(items);
+}
 inline estgraph::Value id_lists(const std::vector<std::vector<int>>& lists) {
   estgraph::Value::List outer;
   for (const auto& list : lists) {

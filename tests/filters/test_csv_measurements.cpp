@@ -11,6 +11,7 @@
 #include "../../plugins/filter/ukf/unscented_kalman_filter.hpp"
 #include "../../plugins/source/csv_measurements/csv_measurements_source.hpp"
 #include "range_bearing_fixture.hpp"
+#include "../support/test_files.hpp"
 #include "../support/test_folder.hpp"
 
 using namespace filter_test;
@@ -20,10 +21,7 @@ using estgraph::Value;
 namespace {
 
 std::filesystem::path write(const std::string& name, const std::string& text) {
-  const auto folder = estgraph::testing::test_folder("estgraph_test_csv_measurements");
-  const auto path = folder / name;
-  std::ofstream(path) << text;
-  return path;
+  return estgraph::testing::write_file(estgraph::testing::test_folder("estgraph_test_csv_measurements") / name, text);
 }
 
 estgraph::DataSetPtr read(const std::filesystem::path& path,
@@ -41,12 +39,6 @@ std::string error_of(const std::filesystem::path& path, std::map<std::string, Va
     return e.what();
   }
   return "no error";
-}
-
-Value names(const std::vector<std::string>& list) {
-  Value::List items;
-  for (const auto& s : list) items.push_back(Value::string(s));
-  return Value::list(items);
 }
 
 std::string number(double x) {

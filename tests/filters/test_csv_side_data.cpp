@@ -9,6 +9,7 @@
 
 #include "../../plugins/source/csv_measurements/csv_measurements_source.hpp"
 #include "range_bearing_fixture.hpp"
+#include "../support/test_files.hpp"
 #include "../support/test_folder.hpp"
 
 using namespace filter_test;
@@ -18,16 +19,7 @@ using estgraph::Value;
 namespace {
 
 std::filesystem::path write(const std::string& name, const std::string& text) {
-  const auto folder = estgraph::testing::test_folder("estgraph_test_csv_side_data");
-  const auto path = folder / name;
-  std::ofstream(path) << text;
-  return path;
-}
-
-Value names(const std::vector<std::string>& list) {
-  Value::List items;
-  for (const auto& s : list) items.push_back(Value::string(s));
-  return Value::list(items);
+  return estgraph::testing::write_file(estgraph::testing::test_folder("estgraph_test_csv_side_data") / name, text);
 }
 
 estgraph::DataSetPtr read(const std::filesystem::path& path, std::map<std::string, Value> params) {

@@ -12,6 +12,7 @@
 #include "../../plugins/source/csv_measurements/csv_line_reader.hpp"
 #include "../../plugins/source/csv_measurements/csv_measurements_source.hpp"
 #include "filter_test_support.hpp"
+#include "../support/test_files.hpp"
 #include "../support/test_folder.hpp"
 
 using namespace filter_test;
@@ -22,16 +23,7 @@ using estgraph::Value;
 namespace {
 
 std::filesystem::path write(const std::string& name, const std::string& text) {
-  const auto folder = estgraph::testing::test_folder("estgraph_test_csv_streaming");
-  const auto path = folder / name;
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
-
-Value names(const std::vector<std::string>& list) {
-  Value::List items;
-  for (const auto& s : list) items.push_back(Value::string(s));
-  return Value::list(items);
+  return estgraph::testing::write_file(estgraph::testing::test_folder("estgraph_test_csv_streaming") / name, text);
 }
 
 estgraph::DataSetPtr read(const std::filesystem::path& path, std::size_t chunk_bytes,

@@ -21,6 +21,12 @@ inline std::string read_file(const std::filesystem::path& path) {
   return text.str();
 }
 
+/// Writes `text` to `path` as it is (bytes, no newline translation); returns `path`.
+inline std::filesystem::path write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
 struct ShellResult {
   int exit_code = -1;  ///< the command's status, 128 + signal if a signal ended it; -1 if it did not start
   std::string output;  ///< what it wrote to stdout (and to stderr if the command redirects it)
