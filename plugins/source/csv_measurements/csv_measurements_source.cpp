@@ -15,6 +15,7 @@
 #include <string_view>
 #include <thread>
 #include <exception>
+#include <system_error>
 
 #include "estgraph/error.hpp"
 #include "estgraph/input_file.hpp"
@@ -596,23 +597,31 @@ DataSetPtr CsvMeasurementsSource::read(int threads) const {
     if (!truth_index.empty())
       parts[0].truth.resize(static_cast<Eigen::Index>(truth_index.size()), static_cast<Eigen::Index>(std::max<std::size_t>(file.data_row_bound(), 1)));
     std::vector<std::thread> helpers;
-    for (std::size_t k = 1; k < parts.size(); ++k) {
-      helpers.emplace_back([&, k] {
-        try {
-          const std::uintmax_t end = k < splits.size() ? splits[k].offset : UINTMAX_MAX;
-          CsvFile part(file, splits[k - 1].offset, end, static_cast<int>(lines_before(k)));
-          read_rows(part, /*continuation=*/true, row_bound(k), parts[k]);
-        } catch (...) {
-          failures[k] = std::current_exception();
-        }
-      });
+    bool all_started = true;
+    for (std::size_t k = 1; k < parts.size() && all_started; ++k) {
+      try {
+        helpers.emplace_back([&, k] {
+          try {
+            const std::uintmax_t end = k < splits.size() ? splits[k].offset : UINTMAX_MAX;
+            CsvFile part(file, splits[k - 1].offset, end, static_cast<int>(lines_before(k)));
+            read_rows(part, /*continuation=*/true, row_bound(k), parts[k]);
+          } catch (...) {
+            failures[k] = std::current_exception();
+          }
+        });
+      } catch (const std::system_error&) {
+        all_started = false;  // no thread to be had (a process or memory limit): one thread reads it all
+      }
     }
-    try {
-      read_rows(file, /*continuation=*/false, row_bound(0), parts[0]);
-    } catch (...) {
-      failures[0] = std::current_exception();
+    if (all_started) {
+      try {
+        read_rows(file, /*continuation=*/false, row_bound(0), parts[0]);
+      } catch (...) {
+        failures[0] = std::current_exception();
+      }
     }
     for (std::thread& helper : helpers) helper.join();
+    if (!all_started) return read(1);
     // The parts agree with one read in order only if none failed and the times increase
     // across their boundaries; otherwise the sequential read finds the first error in file
     // order and words it as always.
