@@ -21,7 +21,7 @@ target_include_directories(estgraph_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/core/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # fmt (shortest_decimal.cpp) header-only: one shared library fewer to map and relocate in every
-# process that loads the SDK.
+# process that loads the SDK, and Dragonbox inlined.
 target_link_libraries(estgraph_sdk PUBLIC Eigen3::Eigen Boost::headers PRIVATE fmt::fmt-header-only)
 # Host and every plugin must agree on these (PLATFORM.md: Boost.DLL on 1.74).
 target_compile_definitions(estgraph_sdk PUBLIC BOOST_DLL_USE_STD_FS)

@@ -7,6 +7,12 @@ set(FULL_RESULTS_COMMON_SOURCES ${FULL_RESULTS_DIR}/full_results_sink.cpp ${FULL
 add_executable(test_shortest_decimal test_shortest_decimal.cpp)
 target_link_libraries(test_shortest_decimal PRIVATE estgraph_sdk GTest::gtest_main)
 gtest_discover_tests(test_shortest_decimal)
+# The same test of the portable digit writer (the one built where SSE2 is not available).
+add_executable(test_shortest_decimal_scalar test_shortest_decimal.cpp ${PROJECT_SOURCE_DIR}/sdk/core/src/shortest_decimal.cpp)
+target_compile_definitions(test_shortest_decimal_scalar PRIVATE ESTGRAPH_SHORTEST_DECIMAL_SCALAR)
+target_include_directories(test_shortest_decimal_scalar PRIVATE ${PROJECT_SOURCE_DIR}/sdk/core/include)
+target_link_libraries(test_shortest_decimal_scalar PRIVATE fmt::fmt-header-only GTest::gtest_main)
+gtest_discover_tests(test_shortest_decimal_scalar)
 
 add_executable(test_full_results_without_hdf5 test_full_results_without_hdf5.cpp ${FULL_RESULTS_COMMON_SOURCES}
   ${FULL_RESULTS_DIR}/full_results_hdf5_unavailable.cpp)
