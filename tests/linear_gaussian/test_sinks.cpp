@@ -4,12 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <string>
 
 #include "../../plugins/sink/estimates_csv/estimates_csv_sink.hpp"
 #include "../../plugins/sink/summary_metrics/summary_metrics_sink.hpp"
+#include "../support/test_folder.hpp"
 #include "linear_gaussian_fixture.hpp"
 
 namespace {
@@ -165,4 +171,59 @@ TEST(Sinks, EstimatesCsvAndSummaryMetricsMatchDirectComputations) {
   EXPECT_EQ(metrics.at("em.iterations"), 12);
   EXPECT_EQ(metrics.at("em.converged"), 1.0);
   std::filesystem::remove_all(out);
+}
+
+// A file longer than the sink's write block (256 KiB: ~2 900 rows of this chain), so that rows
+// go out in several blocks: byte for byte the text built here from std::to_chars, "nan" for a
+// NaN, rows in order, nothing lost or repeated at the blocks' seams.
+TEST(Sinks, EstimatesCsvOfALongRunIsTheToCharsTextAcrossWriteBlocks) {
+  constexpr int kEpochs = 6000;
+  auto model = fixture::simulate_and_bind(kEpochs, 32);
+  const fixture::Estimates e = fixture::run_kalman_rts(*model);
+  const Eigen::MatrixXd truth = *model->data().true_states;
+  estgraph::ChainResult rts;
+  rts.node = "rts";
+  rts.kind = estgraph::PluginKind::Smoother;
+  rts.data = &model->data();
+  rts.model = model.get();
+  rts.filter = &e.filter;
+  rts.smoother = &e.smoother;
+
+  const std::filesystem::path out = estgraph::testing::test_folder("estgraph_test_linear_gaussian_sinks");
+  RecordingReporter reporter;
+  estgraph::RunContext context;
+  context.reporter = &reporter;
+  context.node = "csv";
+  context.output_directory = out;
+  estgraph::plugins::EstimatesCsvSink csv(test_support::make_parameters(
+      estgraph::plugins::EstimatesCsvSink::manifest(), {}, "csv"));
+  estgraph::Metrics unused;
+  csv.consume({rts}, context, unused);
+
+  const estgraph::estimation::ChainStatistics stats = estgraph::estimation::compute_chain_statistics(
+      rts, *estgraph::estimation::select_estimates(rts, estgraph::estimation::EstimateChoice::Smoothed));
+  std::string expected =
+      "time[s],px[m],py[m],vx[m/s],vy[m/s],sigma_px[m],sigma_py[m],sigma_vx[m/s],sigma_vy[m/s],"
+      "true_px[m],true_py[m],true_vx[m/s],true_vy[m/s],nees,measurements,nis\n";
+  const auto append = [&](double x) {
+    char text[64];
+    if (std::isnan(x)) expected += "nan";
+    else expected.append(text, std::to_chars(text, text + sizeof text, x).ptr);
+  };
+  for (int t = 0; t <= kEpochs; ++t) {
+    append(t * fixture::dt);
+    for (int i = 0; i < 4; ++i) expected += ',', append(e.smoother.smoothed_mean[t][i]);
+    for (int i = 0; i < 4; ++i) expected += ',', append(std::sqrt(e.smoother.smoothed_covariance[t](i, i)));
+    for (int i = 0; i < 4; ++i) expected += ',', append(truth(i, t));
+    expected += ',', append(stats.nees[static_cast<size_t>(t)]);
+    expected += ',' + std::to_string(stats.measurement_count[static_cast<size_t>(t)]) + ',';
+    append(stats.nis[static_cast<size_t>(t)]);
+    expected += '\n';
+  }
+  ASSERT_GT(expected.size(), 3u * 256 * 1024);
+  std::ifstream file(out / "rts_estimates.csv", std::ios::binary);
+  const std::string written((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(written.size(), expected.size());
+  EXPECT_TRUE(written == expected) << "first difference at byte "
+                                   << std::mismatch(written.begin(), written.end(), expected.begin()).first - written.begin();
 }

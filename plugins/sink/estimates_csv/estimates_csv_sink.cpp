@@ -1,5 +1,6 @@
 #include "estimates_csv_sink.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -36,36 +37,46 @@ struct FileCloser {
   void operator()(std::FILE* file) const { std::fclose(file); }
 };
 
-/// One row of the file, formatted in memory and written with one fwrite: numbers in the
-/// shortest decimal form that reads back to the same double (write_shortest_decimal, the text
-/// of std::to_chars: exact like "%.17g", fewer digits, under half its instructions), NaN as
-/// "nan".
-class Row {
+/// A number in the shortest decimal form that reads back to the same double
+/// (write_shortest_decimal, the text of std::to_chars: exact like "%.17g", fewer digits, a
+/// quarter of its instructions), NaN as "nan" (to_chars would write "-nan" for a negative NaN).
+/// Needs kShortestDecimalBytes of room at `at`.
+char* write_number(char* at, double value) {
+  if (std::isnan(value)) {
+    std::memcpy(at, "nan", 3);
+    return at + 3;
+  }
+  return write_shortest_decimal(at, value);
+}
+
+/// Rows of the file formatted into one block of memory and written with one fwrite when the
+/// next row might not fit, so that a row costs no buffer check per number and no fwrite.
+class RowBlock {
  public:
-  void number(double value) {
-    if (std::isnan(value)) return text("nan");  // to_chars would write "-nan" for a negative NaN
-    used_ = static_cast<std::size_t>(write_shortest_decimal(buffer_ + used_, value) - buffer_);
+  /// `longest_row`: the most a row can take, with the room write_number needs for its last
+  /// number; `rows`: how many rows the file has (a short file gets a small block).
+  RowBlock(std::FILE* file, std::size_t longest_row, std::size_t rows)
+      : file_(file),
+        longest_row_(longest_row),
+        size_(std::max(longest_row, std::min(kMostBytes, rows * longest_row))),
+        block_(new char[size_]) {}
+  char* start() const { return block_.get(); }
+  /// Where the next row goes: `end` (the end of the rows so far), or the start of the block
+  /// after writing them out when a longest row might not fit after them.
+  char* room_for_row(char* end) {
+    if (static_cast<std::size_t>(block_.get() + size_ - end) >= longest_row_) return end;
+    write(end);
+    return block_.get();
   }
-  void integer(int value) {
-    const std::to_chars_result r = std::to_chars(buffer_ + used_, buffer_ + sizeof buffer_, value);
-    used_ = static_cast<std::size_t>(r.ptr - buffer_);
-  }
-  void character(char c) { buffer_[used_++] = c; }
-  void text(const char* s) {
-    const std::size_t n = std::strlen(s);
-    std::memcpy(buffer_ + used_, s, n);
-    used_ += n;
-  }
-  /// Less room left than a separator, one more number and a short text need.
-  bool full() const { return sizeof buffer_ - used_ < kShortestDecimalBytes + 32; }
-  void write(std::FILE* file) {
-    std::fwrite(buffer_, 1, used_, file);
-    used_ = 0;
+  void write(const char* end) {
+    std::fwrite(block_.get(), 1, static_cast<std::size_t>(end - block_.get()), file_);
   }
 
  private:
-  char buffer_[4096];
-  std::size_t used_ = 0;
+  static constexpr std::size_t kMostBytes = 256 * 1024;  // few write calls for a long file
+  std::FILE* file_;
+  std::size_t longest_row_, size_;
+  std::unique_ptr<char[]> block_;
 };
 
 }  // namespace
@@ -99,7 +110,6 @@ void EstimatesCsvSink::consume(const std::vector<ChainResult>& inputs, const Run
       throw DataError(node_label("sink.estimates_csv", context.node) + ": cannot write " +
                       path.string() + ": " + std::strerror(errno));
     std::FILE* out = file.get();
-    std::setvbuf(out, nullptr, _IOFBF, 1 << 20);  // few write calls for a long file
     std::fputs("time[s]", out);
     for (const auto& name : names) std::fprintf(out, ",%s", name.c_str());
     for (const auto& name : names) std::fprintf(out, ",sigma_%s", name.c_str());
@@ -109,30 +119,43 @@ void EstimatesCsvSink::consume(const std::vector<ChainResult>& inputs, const Run
     }
     if (stats.has_innovations) std::fputs(",measurements,nis", out);
     std::fputc('\n', out);
-    Row row;
-    const auto number = [&](double value) {
-      if (row.full()) row.write(out);  // a row of a very wide state: written in pieces
-      row.character(',');
-      row.number(value);
-    };
+    const std::size_t numbers_per_row = 1 + 2 * static_cast<std::size_t>(n) +
+                                        (stats.has_truth ? static_cast<std::size_t>(n) + 1 : 0) +
+                                        (stats.has_innovations ? 1 : 0);
+    constexpr std::size_t kIntegerBytes = 1 + 11;  // ",-2147483648"
+    RowBlock rows(out, numbers_per_row * (1 + kShortestDecimalBytes) + kIntegerBytes + 1, mean.size());
+    char* end = rows.start();
     for (size_t t = 0; t < mean.size(); ++t) {
-      row.number(stats.time[t]);
+      char* at = rows.room_for_row(end);
+      at = write_number(at, stats.time[t]);
       const auto x = mean[t];
       const auto P = covariance[t];
-      for (Eigen::Index i = 0; i < n; ++i) number(x[i]);
-      for (Eigen::Index i = 0; i < n; ++i) number(std::sqrt(P(i, i)));
+      for (Eigen::Index i = 0; i < n; ++i) {
+        *at++ = ',';
+        at = write_number(at, x[i]);
+      }
+      for (Eigen::Index i = 0; i < n; ++i) {
+        *at++ = ',';
+        at = write_number(at, std::sqrt(P(i, i)));
+      }
       if (stats.has_truth) {
-        for (Eigen::Index i = 0; i < n; ++i) number((*truth)(i, static_cast<Eigen::Index>(t)));
-        number(stats.nees[t]);
+        for (Eigen::Index i = 0; i < n; ++i) {
+          *at++ = ',';
+          at = write_number(at, (*truth)(i, static_cast<Eigen::Index>(t)));
+        }
+        *at++ = ',';
+        at = write_number(at, stats.nees[t]);
       }
       if (stats.has_innovations) {
-        row.character(',');
-        row.integer(stats.measurement_count[t]);
-        number(stats.nis[t]);
+        *at++ = ',';
+        at = std::to_chars(at, at + kIntegerBytes, stats.measurement_count[t]).ptr;
+        *at++ = ',';
+        at = write_number(at, stats.nis[t]);
       }
-      row.character('\n');
-      row.write(out);
+      *at++ = '\n';
+      end = at;
     }
+    rows.write(end);
     if (std::ferror(out) || std::fflush(out) != 0)
       throw DataError(node_label("sink.estimates_csv", context.node) + ": error while writing " +
                       path.string() + ": " + std::strerror(errno));
