@@ -37,23 +37,14 @@ struct FileCloser {
   void operator()(std::FILE* file) const { std::fclose(file); }
 };
 
-/// A number in the shortest decimal form that reads back to the same double
-/// (write_shortest_decimal, the text of std::to_chars: exact like "%.17g", fewer digits, a
-/// quarter of its instructions), NaN as "nan" (to_chars would write "-nan" for a negative NaN).
-/// Needs kShortestDecimalBytes of room at `at`.
-char* write_number(char* at, double value) {
-  if (std::isnan(value)) {
-    std::memcpy(at, "nan", 3);
-    return at + 3;
-  }
-  return write_shortest_decimal(at, value);
-}
-
 /// Rows of the file formatted into one block of memory and written with one fwrite when the
 /// next row might not fit, so that a row costs no buffer check per number and no fwrite.
+/// Numbers are written by write_csv_decimal: the shortest decimal form that reads back to the
+/// same double (the text of std::to_chars: exact like "%.17g", fewer digits, a quarter of its
+/// instructions), NaN as "nan".
 class RowBlock {
  public:
-  /// `longest_row`: the most a row can take, with the room write_number needs for its last
+  /// `longest_row`: the most a row can take, with the room write_csv_decimal needs for its last
   /// number; `rows`: how many rows the file has (a short file gets a small block).
   RowBlock(std::FILE* file, std::size_t longest_row, std::size_t rows)
       : file_(file),
@@ -127,30 +118,30 @@ void EstimatesCsvSink::consume(const std::vector<ChainResult>& inputs, const Run
     char* end = rows.start();
     for (size_t t = 0; t < mean.size(); ++t) {
       char* at = rows.room_for_row(end);
-      at = write_number(at, stats.time[t]);
+      at = write_csv_decimal(at, stats.time[t]);
       const auto x = mean[t];
       const auto P = covariance[t];
       for (Eigen::Index i = 0; i < n; ++i) {
         *at++ = ',';
-        at = write_number(at, x[i]);
+        at = write_csv_decimal(at, x[i]);
       }
       for (Eigen::Index i = 0; i < n; ++i) {
         *at++ = ',';
-        at = write_number(at, std::sqrt(P(i, i)));
+        at = write_csv_decimal(at, std::sqrt(P(i, i)));
       }
       if (stats.has_truth) {
         for (Eigen::Index i = 0; i < n; ++i) {
           *at++ = ',';
-          at = write_number(at, (*truth)(i, static_cast<Eigen::Index>(t)));
+          at = write_csv_decimal(at, (*truth)(i, static_cast<Eigen::Index>(t)));
         }
         *at++ = ',';
-        at = write_number(at, stats.nees[t]);
+        at = write_csv_decimal(at, stats.nees[t]);
       }
       if (stats.has_innovations) {
         *at++ = ',';
         at = std::to_chars(at, at + kIntegerBytes, stats.measurement_count[t]).ptr;
         *at++ = ',';
-        at = write_number(at, stats.nis[t]);
+        at = write_csv_decimal(at, stats.nis[t]);
       }
       *at++ = '\n';
       end = at;

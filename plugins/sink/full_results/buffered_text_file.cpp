@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
-#include <cmath>
 #include <cstring>
 
 #include "estgraph/error.hpp"
@@ -28,6 +27,11 @@ void BufferedTextFile::drain() {
   used_ = 0;
 }
 
+void BufferedTextFile::make_room(std::size_t bytes) {
+  drain();
+  if (buffer_.size() < bytes) buffer_.resize(bytes);
+}
+
 void BufferedTextFile::text(std::string_view s) {
   while (!s.empty()) {
     if (used_ == buffer_.size()) drain();
@@ -39,9 +43,8 @@ void BufferedTextFile::text(std::string_view s) {
 }
 
 void BufferedTextFile::number(double x) {
-  if (std::isnan(x)) return text("nan");  // to_chars would write "-nan" for a negative NaN
   reserve(kShortestDecimalBytes);
-  used_ = static_cast<std::size_t>(write_shortest_decimal(buffer_.data() + used_, x) - buffer_.data());
+  used_ = static_cast<std::size_t>(write_csv_decimal(buffer_.data() + used_, x) - buffer_.data());
 }
 
 void BufferedTextFile::integer(long long x) {

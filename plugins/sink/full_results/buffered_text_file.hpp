@@ -31,6 +31,13 @@ class BufferedTextFile {
   /// Shortest round-trip decimal; "nan", "inf", "-inf" for non-finite values.
   void number(double x);
   void integer(long long x);
+  /// Room for `bytes` characters written straight into the buffer (grown if it is smaller):
+  /// where they go; commit(end) once they are written. One check for a run of cells.
+  char* room(std::size_t bytes) {
+    if (__builtin_expect(buffer_.size() - used_ < bytes, 0)) make_room(bytes);
+    return buffer_.data() + used_;
+  }
+  void commit(const char* end) { used_ = static_cast<std::size_t>(end - buffer_.data()); }
   /// Writes everything and closes; throws DataError naming the path on a write error. The
   /// destructor closes without reporting (an exception is already on its way then).
   void close();
@@ -42,6 +49,7 @@ class BufferedTextFile {
     if (buffer_.size() - used_ < bytes) drain();
   }
   void drain();
+  void make_room(std::size_t bytes);
 
   std::filesystem::path path_;
   struct Closer {

@@ -44,10 +44,15 @@ std::string unit_of(const std::string& state_name) {
 }
 
 bool Quantity::present(int t, int r, int c) const {
-  if (t < first_epoch) return false;
-  if (!padded) return true;
-  const int m = size_at(t);
-  return r < m && (shape == Shape::Vector || c < m);
+  const Extent extent = present_extent(t);
+  return r < extent.rows && c < extent.cols;
+}
+
+Quantity::Extent Quantity::present_extent(int t) const {
+  if (t < first_epoch) return {0, 0};
+  if (!padded) return {rows, cols};
+  const int m = size_at(t);  // an innovation's m_t: its first m_t entries, S_t's m_t x m_t block
+  return {m, shape == Shape::Vector ? cols : m};
 }
 
 int Quantity::size_at(int t) const {

@@ -72,6 +72,12 @@ struct Quantity {
   int width() const { return shape == Shape::Matrix || shape == Shape::SymmetricMatrix ? rows * cols : rows; }
   /// Entry (r, c) of epoch t exists (not padding, not before first_epoch).
   bool present(int t, int r, int c) const;
+  /// The entries of epoch t that exist: (r, c) with r < rows and c < cols (present() of a
+  /// whole epoch, for a writer's loop over its entries).
+  struct Extent {
+    int rows, cols;
+  };
+  Extent present_extent(int t) const;
   /// Entry (r, c) of epoch t (c = 0 for scalars and vectors); only where present().
   double value(int t, int r, int c) const;
   /// The width() values of epoch t, row-major, absent entries set to `absent` (NaN, or -1 for

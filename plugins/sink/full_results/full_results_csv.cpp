@@ -1,9 +1,11 @@
 #include "full_results_csv.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <vector>
 
 #include "buffered_text_file.hpp"
+#include "estgraph/shortest_decimal.hpp"
 
 namespace estgraph::plugins::full_results {
 
@@ -43,31 +45,40 @@ void write_header(BufferedTextFile& out, const ChainQuantities& q) {
   out.character('\n');
 }
 
+/// Room for a cell: ',' and a number (write_csv_decimal's room) or an integer (≤ 20 characters).
+constexpr std::size_t kCellBytes = 1 + kShortestDecimalBytes;
+
+/// The cells of a row-major table x of `rows` x `cols` values (row i from column i on when
+/// `upper_triangle`), each ',' and its value where (i, j) lies in `present`, else empty
+/// (padding); one room check per row of cells.
+void write_rows(BufferedTextFile& out, const double* x, int rows, int cols, bool upper_triangle,
+                Quantity::Extent present, bool integer) {
+  for (int i = 0; i < rows; ++i) {
+    const int first = upper_triangle ? i : 0;
+    const int count = cols - first;
+    const int values = i < present.rows ? std::clamp(present.cols - first, 0, count) : 0;
+    const double* row = x + static_cast<std::size_t>(i) * static_cast<std::size_t>(cols) + first;
+    char* at = out.room(static_cast<std::size_t>(count) * kCellBytes);
+    for (int j = 0; j < values; ++j) {
+      *at++ = ',';
+      at = integer ? std::to_chars(at, at + kCellBytes, static_cast<long long>(row[j])).ptr
+                   : write_csv_decimal(at, row[j]);
+    }
+    for (int j = values; j < count; ++j) *at++ = ',';
+    out.commit(at);
+  }
+}
+
 /// The cells of one quantity at epoch t: its values gathered once (one Map per epoch instead
-/// of one per cell), absent ones (padding, before first_epoch) left empty.
+/// of one per cell), absent ones (padding, before first_epoch) left empty; which ones are
+/// present is decided once per epoch.
 void write_cells(BufferedTextFile& out, const Quantity& v, int t, std::vector<double>& values) {
   v.gather(t, 0.0, values.data());
-  const auto cell = [&](int r, int c) {
-    out.character(',');
-    if (!v.present(t, r, c)) return;
-    const double x = values[static_cast<std::size_t>(r * v.cols + c)];
-    if (v.integer) out.integer(static_cast<long long>(x));
-    else out.number(x);
-  };
-  switch (v.shape) {
-    case Shape::Scalar: cell(0, 0); break;
-    case Shape::Vector:
-      for (int k = 0; k < v.rows; ++k) cell(k, 0);
-      break;
-    case Shape::SymmetricMatrix:
-      for (int i = 0; i < v.rows; ++i)
-        for (int j = i; j < v.cols; ++j) cell(i, j);
-      break;
-    case Shape::Matrix:
-      for (int i = 0; i < v.rows; ++i)
-        for (int j = 0; j < v.cols; ++j) cell(i, j);
-      break;
-  }
+  const Quantity::Extent present = v.present_extent(t);
+  if (v.shape == Shape::Scalar || v.shape == Shape::Vector)  // one row of v.rows cells
+    write_rows(out, values.data(), 1, v.rows, false, {present.cols > 0 ? 1 : 0, present.rows}, v.integer);
+  else
+    write_rows(out, values.data(), v.rows, v.cols, v.shape == Shape::SymmetricMatrix, present, v.integer);
 }
 
 }  // namespace

@@ -20,4 +20,16 @@ inline constexpr std::size_t kShortestDecimalBytes = 64;
 /// Non-finite values as std::to_chars writes them: "inf", "-inf", "nan", "-nan".
 char* write_shortest_decimal(char* out, double x);
 
+/// write_shortest_decimal, but every NaN as "nan": std::to_chars writes "-nan" for a NaN with
+/// the sign bit set, and a CSV reader expects one spelling. What the CSV sinks write.
+inline char* write_csv_decimal(char* out, double x) {
+  if (x != x) {  // NaN
+    out[0] = 'n';
+    out[1] = 'a';
+    out[2] = 'n';
+    return out + 3;
+  }
+  return write_shortest_decimal(out, x);
+}
+
 }  // namespace estgraph
