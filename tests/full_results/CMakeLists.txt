@@ -14,6 +14,10 @@ target_include_directories(test_shortest_decimal_scalar PRIVATE ${PROJECT_SOURCE
 target_link_libraries(test_shortest_decimal_scalar PRIVATE fmt::fmt-header-only GTest::gtest_main)
 gtest_discover_tests(test_shortest_decimal_scalar)
 
+add_executable(test_buffered_text_file test_buffered_text_file.cpp ${FULL_RESULTS_DIR}/buffered_text_file.cpp)
+target_link_libraries(test_buffered_text_file PRIVATE estgraph_sdk GTest::gtest_main)
+gtest_discover_tests(test_buffered_text_file)
+
 add_executable(test_full_results_without_hdf5 test_full_results_without_hdf5.cpp ${FULL_RESULTS_COMMON_SOURCES}
   ${FULL_RESULTS_DIR}/full_results_hdf5_unavailable.cpp)
 target_link_libraries(test_full_results_without_hdf5 PRIVATE estgraph_sdk GTest::gtest_main)

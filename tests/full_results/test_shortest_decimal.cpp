@@ -136,3 +136,18 @@ TEST(ShortestDecimal, WritesTheShortestFormExamples) {
   EXPECT_EQ(text(-1.5e-300), "-1.5e-300");
   EXPECT_EQ(text(std::numeric_limits<double>::quiet_NaN()), "nan");
 }
+
+TEST(ShortestDecimal, CsvDecimalWritesEveryNanAsNanAndOtherwiseTheShortestForm) {
+  const auto csv = [](double x) {
+    char out[estgraph::kShortestDecimalBytes];
+    return std::string(out, estgraph::write_csv_decimal(out, x));
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(csv(nan), "nan");
+  EXPECT_EQ(csv(-nan), "nan");  // std::to_chars: "-nan"
+  EXPECT_EQ(csv(std::numeric_limits<double>::signaling_NaN()), "nan");
+  for (const double x : {0.1, -0.0, 1e-7, 123456.0, -HUGE_VAL, 999.507594373356}) {
+    char reference[64];
+    EXPECT_EQ(csv(x), std::string(reference, std::to_chars(reference, reference + sizeof reference, x).ptr));
+  }
+}
