@@ -44,6 +44,14 @@ class RecordingReporter final : public estgraph::Reporter {
   std::vector<std::string> warnings;
 };
 
+/// sink.estimates_csv with its default parameters on `chains`.
+void write_estimates(const std::vector<estgraph::ChainResult>& chains, const estgraph::RunContext& context) {
+  estgraph::plugins::EstimatesCsvSink csv(test_support::make_parameters(
+      estgraph::plugins::EstimatesCsvSink::manifest(), {}, "csv"));
+  estgraph::Metrics unused;
+  csv.consume(chains, context, unused);
+}
+
 }  // namespace
 
 TEST(Sinks, EstimatesCsvAndSummaryMetricsMatchDirectComputations) {
@@ -77,11 +85,7 @@ TEST(Sinks, EstimatesCsvAndSummaryMetricsMatchDirectComputations) {
   context.reporter = &reporter;
   context.node = "csv";
   context.output_directory = out;
-
-  estgraph::plugins::EstimatesCsvSink csv(test_support::make_parameters(
-      estgraph::plugins::EstimatesCsvSink::manifest(), {}, "csv"));
-  estgraph::Metrics unused;
-  csv.consume({kf, rts, source}, context, unused);
+  write_estimates({kf, rts, source}, context);
   ASSERT_EQ(reporter.warnings.size(), 1u);  // the source has no estimates
   EXPECT_NE(reporter.warnings[0].find("'data'"), std::string::npos);
 
@@ -195,10 +199,7 @@ TEST(Sinks, EstimatesCsvOfALongRunIsTheToCharsTextAcrossWriteBlocks) {
   context.reporter = &reporter;
   context.node = "csv";
   context.output_directory = out;
-  estgraph::plugins::EstimatesCsvSink csv(test_support::make_parameters(
-      estgraph::plugins::EstimatesCsvSink::manifest(), {}, "csv"));
-  estgraph::Metrics unused;
-  csv.consume({rts}, context, unused);
+  write_estimates({rts}, context);
 
   const estgraph::estimation::ChainStatistics stats = estgraph::estimation::compute_chain_statistics(
       rts, *estgraph::estimation::select_estimates(rts, estgraph::estimation::EstimateChoice::Smoothed));
