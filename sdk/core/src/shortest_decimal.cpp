@@ -10,9 +10,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#if defined(__SSE2__) && !defined(ESTGRAPH_SHORTEST_DECIMAL_SCALAR)
-#include <emmintrin.h>
-#endif
 #include <cwchar>
 #include <exception>
 #include <iterator>
@@ -24,11 +21,16 @@
 #include <string_view>
 #include <system_error>
 #include <type_traits>
+#if defined(__SSE2__) && !defined(ESTGRAPH_SHORTEST_DECIMAL_SCALAR)
+#include <emmintrin.h>
+#endif
 
 // fmt's Dragonbox compiled into this file (FMT_HEADER_ONLY, set by the fmt::fmt-header-only
 // target), so that to_decimal is inlined instead of called in libfmt.so; hidden, so that the
 // SDK library does not export a second copy of fmt's symbols. The standard headers fmt uses
-// are included above, outside the hidden region.
+// are included above, outside the hidden region. The full table of cached powers of ten
+// (about 10 KB) instead of the compressed one: a load instead of ~47 instructions per
+// number recovering the power from it.
 #define FMT_USE_FULL_CACHE_DRAGONBOX 1
 #pragma GCC visibility push(hidden)
 #include <fmt/format.h>
@@ -125,6 +127,7 @@ void write_two(char* at, std::uint32_t n) {
 
 }  // namespace
 
+// flatten: Dragonbox's to_decimal inlined here too (GCC keeps it a call, ~10 instructions more).
 __attribute__((flatten)) char* write_shortest_decimal(char* out, double x) {
   if (!std::isfinite(x)) return std::to_chars(out, out + kShortestDecimalBytes, x).ptr;
   if (std::signbit(x)) *out++ = '-';
