@@ -180,7 +180,7 @@ TEST(Sinks, EstimatesCsvAndSummaryMetricsMatchDirectComputations) {
 // A file longer than the sink's write block (256 KiB: ~2 900 rows of this chain), so that rows
 // go out in several blocks: byte for byte the text built here from std::to_chars, "nan" for a
 // NaN, rows in order, nothing lost or repeated at the blocks' seams.
-TEST(Sinks, EstimatesCsvOfALongRunIsTheToCharsTextAcrossWriteBlocks) {
+TEST(Sinks, EstimatesCsvOfALongRunIsTheToCharsTextAcrossWriteBlocksAndThreads) {
   constexpr int kEpochs = 6000;
   auto model = fixture::simulate_and_bind(kEpochs, 32);
   const fixture::Estimates e = fixture::run_kalman_rts(*model);
@@ -199,7 +199,6 @@ TEST(Sinks, EstimatesCsvOfALongRunIsTheToCharsTextAcrossWriteBlocks) {
   context.reporter = &reporter;
   context.node = "csv";
   context.output_directory = out;
-  write_estimates({rts}, context);
 
   const estgraph::estimation::ChainStatistics stats = estgraph::estimation::compute_chain_statistics(
       rts, *estgraph::estimation::select_estimates(rts, estgraph::estimation::EstimateChoice::Smoothed));
@@ -222,9 +221,16 @@ TEST(Sinks, EstimatesCsvOfALongRunIsTheToCharsTextAcrossWriteBlocks) {
     expected += '\n';
   }
   ASSERT_GT(expected.size(), 3u * 256 * 1024);
-  std::ifstream file(out / "rts_estimates.csv", std::ios::binary);
-  const std::string written((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  ASSERT_EQ(written.size(), expected.size());
-  EXPECT_TRUE(written == expected) << "first difference at byte "
-                                   << std::mismatch(written.begin(), written.end(), expected.begin()).first - written.begin();
+  // On 1 thread in 256 KiB blocks; on 2 and 3 (RunContext::threads) in blocks of 4 096 rows
+  // formatted at once: the same bytes.
+  for (const int threads : {1, 2, 3}) {
+    SCOPED_TRACE("threads " + std::to_string(threads));
+    context.threads = threads;
+    write_estimates({rts}, context);
+    std::ifstream file(out / "rts_estimates.csv", std::ios::binary);
+    const std::string written((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    ASSERT_EQ(written.size(), expected.size());
+    EXPECT_TRUE(written == expected) << "first difference at byte "
+                                     << std::mismatch(written.begin(), written.end(), expected.begin()).first - written.begin();
+  }
 }

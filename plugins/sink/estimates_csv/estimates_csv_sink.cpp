@@ -8,6 +8,9 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <system_error>
+#include <thread>
+#include <vector>
 
 #include "estgraph/error.hpp"
 #include "estgraph/shortest_decimal.hpp"
@@ -70,6 +73,44 @@ class RowBlock {
   std::unique_ptr<char[]> block_;
 };
 
+/// Rows formatted per block of kRowsPerBlock on the threads the host gives the call
+/// (RunContext::threads): in each round, `workers` consecutive blocks are formatted at once,
+/// block k into buffer k (the calling thread takes the first), then written in order. The file
+/// is the same whatever the number of threads.
+constexpr std::size_t kRowsPerBlock = 4096;
+
+template <class FormatRow>
+void write_rows_on_threads(std::FILE* out, std::size_t rows, std::size_t longest_row, std::size_t workers,
+                           const FormatRow& format_row) {
+  std::vector<std::unique_ptr<char[]>> buffers(workers);
+  for (auto& buffer : buffers) buffer.reset(new char[kRowsPerBlock * longest_row]);
+  std::vector<char*> ends(workers);
+  const auto format_block = [&](std::size_t k, std::size_t first) {
+    char* at = buffers[k].get();
+    for (std::size_t t = first, last = std::min(rows, first + kRowsPerBlock); t < last; ++t) at = format_row(at, t);
+    ends[k] = at;
+  };
+  for (std::size_t first = 0; first < rows; first += workers * kRowsPerBlock) {
+    std::vector<std::thread> helpers;
+    for (std::size_t k = 1; k < workers; ++k) {
+      const std::size_t block_first = first + k * kRowsPerBlock;
+      if (block_first >= rows) {
+        ends[k] = buffers[k].get();
+        continue;
+      }
+      try {
+        helpers.emplace_back(format_block, k, block_first);
+      } catch (const std::system_error&) {
+        format_block(k, block_first);  // no thread to be had: this one formats the block too
+      }
+    }
+    format_block(0, first);
+    for (std::thread& helper : helpers) helper.join();
+    for (std::size_t k = 0; k < workers; ++k)
+      std::fwrite(buffers[k].get(), 1, static_cast<std::size_t>(ends[k] - buffers[k].get()), out);
+  }
+}
+
 }  // namespace
 
 void EstimatesCsvSink::consume(const std::vector<ChainResult>& inputs, const RunContext& context,
@@ -114,10 +155,8 @@ void EstimatesCsvSink::consume(const std::vector<ChainResult>& inputs, const Run
                                         (stats.has_truth ? static_cast<std::size_t>(n) + 1 : 0) +
                                         (stats.has_innovations ? 1 : 0);
     constexpr std::size_t kIntegerBytes = 1 + 11;  // ",-2147483648"
-    RowBlock rows(out, numbers_per_row * (1 + kShortestDecimalBytes) + kIntegerBytes + 1, mean.size());
-    char* end = rows.start();
-    for (size_t t = 0; t < mean.size(); ++t) {
-      char* at = rows.room_for_row(end);
+    const std::size_t longest_row = numbers_per_row * (1 + kShortestDecimalBytes) + kIntegerBytes + 1;
+    const auto format_row = [&](char* at, std::size_t t) {
       at = write_csv_decimal(at, stats.time[t]);
       const auto x = mean[t];
       const auto P = covariance[t];
@@ -144,9 +183,18 @@ void EstimatesCsvSink::consume(const std::vector<ChainResult>& inputs, const Run
         at = write_csv_decimal(at, stats.nis[t]);
       }
       *at++ = '\n';
-      end = at;
+      return at;
+    };
+    const std::size_t blocks = (mean.size() + kRowsPerBlock - 1) / kRowsPerBlock;
+    const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(std::max(context.threads, 1)), blocks);
+    if (workers > 1) {
+      write_rows_on_threads(out, mean.size(), longest_row, workers, format_row);
+    } else {
+      RowBlock rows(out, longest_row, mean.size());
+      char* end = rows.start();
+      for (size_t t = 0; t < mean.size(); ++t) end = format_row(rows.room_for_row(end), t);
+      rows.write(end);
     }
-    rows.write(end);
     if (std::ferror(out) || std::fflush(out) != 0)
       throw DataError(node_label("sink.estimates_csv", context.node) + ": error while writing " +
                       path.string() + ": " + std::strerror(errno));
