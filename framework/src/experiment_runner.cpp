@@ -208,7 +208,7 @@ class Campaign {
     // The cores the runs in flight leave idle go to their node calls (RunContext::threads):
     // a single run on 4 cores may read its file on 4. MPI ranks are placed one per core by the
     // launcher.
-    call_threads_ = std::max(1, std::min(threads, usable_cpus()) / threads_);
+    call_threads_ = distribution_ != nullptr ? 1 : std::max(1, std::min(threads, usable_cpus()) / threads_);
     output_ = options.output_directory.empty() ? fs::path(graph.graph.output_directory) : options.output_directory;
     check_isolation_options();
     check_distribution_options();
@@ -417,7 +417,7 @@ void Campaign::run_job(int job, RunReporter& reporter, Metrics& metrics, std::ve
     c.reporter = &reporter;
     c.cancel = options_.cancel;
     c.output_directory = run_directory;
-    c.threads = distribution_ != nullptr ? 1 : call_threads_;
+    c.threads = call_threads_;
     return c;
   };
   auto params = [&](int node) -> const Parameters& { return g_.parameters_at(node, point); };
@@ -1354,7 +1354,7 @@ void Campaign::execute(ExperimentResult& result) {
     // Runs in flight leave a core idle (a single run, or fewer threads than CPUs): it takes the
     // first touch of the results' large blocks off the computing threads (first_touch_ahead.hpp).
     std::optional<FirstTouchAhead> first_touch;
-    if (call_threads_ > 1 && distribution_ == nullptr && FirstTouchAhead::available()) first_touch.emplace();
+    if (call_threads_ > 1 && FirstTouchAhead::available()) first_touch.emplace();
     run_on_threads(threads_, worker);
   }
   if (serving.joinable()) serving.join();  // every other rank has stopped: the staging folder is ours alone

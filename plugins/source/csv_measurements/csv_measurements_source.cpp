@@ -404,10 +404,11 @@ DataSetPtr CsvMeasurementsSource::read(int threads) const {
   const std::uintmax_t bytes = std::filesystem::file_size(path_, size_error);
   // Only the wide layout is split: an epoch of the long layout spans rows, which a split
   // point could cut.
-  const int parts_wanted = wide && threads > 1 && !size_error
-                               ? static_cast<int>(std::min<std::uintmax_t>(static_cast<std::uintmax_t>(threads), bytes / kMinPartBytes))
-                               : 1;
-  CsvFile file(path_, delimiter_, chunk_bytes_, /*count_rows=*/true, std::max(parts_wanted, 1));
+  const int parts_wanted =
+      wide && threads > 1 && !size_error
+          ? static_cast<int>(std::max<std::uintmax_t>(1, std::min<std::uintmax_t>(static_cast<std::uintmax_t>(threads), bytes / kMinPartBytes)))
+          : 1;
+  CsvFile file(path_, delimiter_, chunk_bytes_, /*count_rows=*/true, parts_wanted);
   const int time_index = file.column(time_column_, "time_column");
   std::vector<int> truth_index;
   for (const auto& name : truth_columns_) truth_index.push_back(file.column(name, "truth_columns"));
@@ -448,8 +449,9 @@ DataSetPtr CsvMeasurementsSource::read(int threads) const {
     have_roles = true;
   };
 
-  // The rows of one part into `rows`, whose epochs and truth are sized from the part's line
-  // count (`row_bound`, an upper bound of its epochs, exact for a wide file without comments):
+  // The rows of one part into `rows`, whose epochs and truth are sized once from a line count
+  // (`row_bound`, an upper bound of the epochs they will hold, exact for a wide file without
+  // comments; the first part's is the whole file's, as its epochs become the data set's):
   // growing them by doubling would copy them and page them in again. Memory reserved beyond
   // the epochs is never touched, so it takes no pages.
   const auto read_rows = [&](CsvFile& part, bool continuation, std::size_t row_bound, CsvRows& rows) {
@@ -461,7 +463,7 @@ DataSetPtr CsvMeasurementsSource::read(int threads) const {
     } else {
       rows.epochs.reserve(row_bound);
     }
-    if (!truth_index.empty() && rows.truth.cols() < static_cast<Eigen::Index>(std::max<std::size_t>(row_bound, 1)))
+    if (!truth_index.empty())
       rows.truth.resize(static_cast<Eigen::Index>(truth_index.size()), static_cast<Eigen::Index>(std::max<std::size_t>(row_bound, 1)));
     // Epoch numbers within the part: a continuing part's first row is a measurement epoch.
     const bool prior_in_file = !continuation && !has_initial_time_;
@@ -605,18 +607,11 @@ DataSetPtr CsvMeasurementsSource::read(int threads) const {
   if (in_parts) {
     parts.resize(splits.size() + 1);
     std::vector<std::exception_ptr> failures(parts.size());
-    const auto lines_before = [&](std::size_t k) {  // of part k
-      return k == 0 ? static_cast<std::size_t>(file.header_line()) : static_cast<std::size_t>(splits[k - 1].lines_before);
-    };
-    const auto row_bound = [&](std::size_t k) {
+    const auto row_bound = [&](std::size_t k) {  // of part k >= 1: its lines
       const std::size_t end = k < splits.size() ? static_cast<std::size_t>(splits[k].lines_before) : file.line_count();
-      return end > lines_before(k) ? end - lines_before(k) : 0;
+      return end - static_cast<std::size_t>(splits[k - 1].lines_before);
     };
     file.stop_at(splits.front().offset);
-    // The first part holds the whole data set in the end: sized for all of it.
-    parts[0].epochs.reserve(file.data_row_bound());
-    if (!truth_index.empty())
-      parts[0].truth.resize(static_cast<Eigen::Index>(truth_index.size()), static_cast<Eigen::Index>(std::max<std::size_t>(file.data_row_bound(), 1)));
     std::vector<std::thread> helpers;
     bool all_started = true;
     for (std::size_t k = 1; k < parts.size() && all_started; ++k) {
@@ -625,7 +620,7 @@ DataSetPtr CsvMeasurementsSource::read(int threads) const {
         helpers.emplace_back([&, k] {
           try {
             const std::uintmax_t end = k < splits.size() ? splits[k].offset : UINTMAX_MAX;
-            CsvFile part(file, splits[k - 1].offset, end, static_cast<int>(lines_before(k)));
+            CsvFile part(file, splits[k - 1].offset, end, splits[k - 1].lines_before);
             read_rows(part, /*continuation=*/true, row_bound(k), parts[k]);
           } catch (...) {
             failures[k] = std::current_exception();
@@ -637,7 +632,7 @@ DataSetPtr CsvMeasurementsSource::read(int threads) const {
     }
     if (all_started) {
       try {
-        read_rows(file, /*continuation=*/false, row_bound(0), parts[0]);
+        read_rows(file, /*continuation=*/false, file.data_row_bound(), parts[0]);
       } catch (...) {
         failures[0] = std::current_exception();
       }
